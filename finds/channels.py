@@ -268,6 +268,27 @@ def _navigator_channels() -> tuple[Channel, ...]:
             )
         )
     out += [
+        Channel(
+            "nees",
+            "nf_state_error",
+            "1",
+            "NEES",
+            "normalised estimation error squared of the 11 states, e' P^-1 e (chi-square, 11)",
+        ),
+        Channel(
+            "nis",
+            "nf_residuals",
+            "1",
+            "NIS",
+            "normalised innovation squared: sum of the sequential innovations' r^2/s",
+        ),
+        Channel(
+            "nis_dof",
+            "nf_residuals",
+            "1",
+            "NISDF",
+            "measurements in this tick's update (the NIS degrees of freedom)",
+        ),
         Channel("latitude_est_deg", "latitude_longitude", "deg", "ALAT", "latitude estimate"),
         Channel("longitude_est_deg", "latitude_longitude", "deg", "ALONG", "longitude estimate"),
         Channel(
@@ -300,6 +321,7 @@ NAV_ERROR, NAV_EST, NAV_SD, NAV_BIAS, NAV_INPUT, NAV_OUTPUT, NAV_RESIDUAL = (
     67,
     75,
 )
-NAV_LATLON = 83
-N_NAV_KERNEL_CHANNELS = 83
+NAV_NEES, NAV_NIS, NAV_NIS_DOF = 83, 84, 85
+NAV_LATLON = 86
+N_NAV_KERNEL_CHANNELS = 86
 ALL_CHANNELS: tuple[Channel, ...] = TRUTH_CHANNELS + SENSOR_CHANNELS + NAVIGATOR_CHANNELS

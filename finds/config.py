@@ -338,6 +338,17 @@ class FailuresConfig:
     mls: MlsFailures = field(default_factory=MlsFailures)
 
 
+# bias-state names beyond INOBPS' sensor types: the six off-diagonal misalignment
+# coefficients (prior σ: SDTMRG, SDTMLA) or the three scale-factor errors (SDSFRG, SDSFLA)
+# of the active rate-gyro or accelerometer triad
+INPUT_ERROR_STATES = (
+    "rate_gyro_misalignment",
+    "accelerometer_misalignment",
+    "rate_gyro_scale_factor",
+    "accelerometer_scale_factor",
+)
+
+
 @dataclass(frozen=True)
 class NavigatorConfig:
     """FILTIN: the no-fail filter (the fault-tolerant navigator).
@@ -348,9 +359,11 @@ class NavigatorConfig:
     """
 
     use_imu_attitude: bool = False  # IIMUF: update with the attitude gyros
-    bias_states: tuple[str, ...] = ()  # INOBPS, sensor names of the bias filter's states
+    # INOBPS, sensor names of the bias filter's states, and optionally the misalignment
+    # coefficients of the input triads (INPUT_ERROR_STATES)
+    bias_states: tuple[str, ...] = ()
     # SIG: process noises (inputs per sample, wind random walk) and measurement noises;
-    # () = the guide's defaults from the sensor suite (SDNLA, SDNRG, 2·SDNML, SDMNAS·AIRSPE,
+    # () = the defaults from the sensor suite (SDNLA, SDNRG, SDNML, SDMNAS·airspeed,
     # SDNAG, SDNRA)
     input_noise_sd_mps2: tuple[float, ...] = ()  # SIG(1..3)
     input_noise_sd_dps: tuple[float, ...] = ()  # SIG(4..6)
@@ -940,7 +953,7 @@ RULES: dict[str, Callable[[Any], str | None]] = {
     "route.tangent_limit_ft": NON_NEGATIVE,
     "store.tables": _one_of(STORE_TABLES),
     **SENSOR_RULES,
-    "navigator.bias_states": _one_of(tuple(catalog.BY_NAME)),
+    "navigator.bias_states": _one_of(tuple(catalog.BY_NAME) + INPUT_ERROR_STATES),
     "navigator.input_noise_sd_mps2": NON_NEGATIVE,
     "navigator.input_noise_sd_dps": NON_NEGATIVE,
     "navigator.wind_noise_sd_mps": NON_NEGATIVE,
@@ -965,7 +978,7 @@ _NAVIGATOR_LENGTHS = (
     ("input_noise_sd_dps", (0, 3), "rate gyros p, q, r"),
     ("wind_noise_sd_mps", (2,), "wind x, y"),
     ("measurement_noise_sd", (0, 8), "Table 1 measurements (NYMAX)"),
-    ("bias_sd", (14,), "Table 1 sensor types (NFMAX)"),
+    ("bias_sd", (0, 14), "Table 1 sensor types (NFMAX)"),
     ("initial_error_sd", (11,), "Table 1 states (NX)"),
     ("initial_sd", (11,), "Table 1 states (NX)"),
 )

@@ -71,6 +71,9 @@ from finds.channels import (
     NAV_ERROR,
     NAV_EST,
     NAV_INPUT,
+    NAV_NEES,
+    NAV_NIS,
+    NAV_NIS_DOF,
     NAV_OUTPUT,
     NAV_RESIDUAL,
     NAV_SD,
@@ -99,6 +102,7 @@ _P_RHO = P["rho"]
 _P_THRUST_IDLE = P["thrust_idle"]
 _P_THRUST_MAX = P["thrust_max"]
 _P_X_MAIN = P["x_main"]
+_P_Y_MAIN = P["y_main"]
 _P_Z_GEAR = P["z_gear"]
 _G_DE_MAX = G["de_max"]
 _G_HDOT_MAX = G["hdot_max"]
@@ -162,6 +166,7 @@ _EV_FAILURE_ONSET = int(Event.FAILURE_ONSET)
 _EV_FAILURE_END = int(Event.FAILURE_END)
 
 NX_NAV = nm.NX
+NF_NAV = nk.NF
 # history units of the navigator's states and of Table 1's sensor types (SI → deg)
 _NAV_STATE_OUT = np.array([1.0] * 6 + [1.0 / DEG] * 3 + [1.0] * 2)
 _NAV_TYPE_OUT = np.array([1.0] * 3 + [1.0 / DEG] * 5 + [1.0, 1.0] + [1.0 / DEG] * 3 + [1.0])
@@ -350,15 +355,15 @@ def _guidance_view(xh, b, bias_type, u_meas, z, z_valid, prm, origin_h, radius_e
     xg[SR] = u_meas[5]
     f_y = u_meas[1]
     for j in range(b.shape[0]):
-        t = bias_type[j]
-        if t == 4:
-            xg[SP] -= b[j]
-        elif t == 5:
-            xg[SQ] -= b[j]
-        elif t == 6:
-            xg[SR] -= b[j]
-        elif t == 2:
-            f_y -= b[j]
+        i, c = nk.input_coupling(bias_type[j], u_meas)
+        if i == 3:
+            xg[SP] -= c * b[j]
+        elif i == 4:
+            xg[SQ] -= c * b[j]
+        elif i == 5:
+            xg[SR] -= c * b[j]
+        elif i == 1:
+            f_y -= c * b[j]
     vx, vy, vz = xh[nm.VX], xh[nm.VY], xh[nm.VZ]
     vg = math.sqrt(vx * vx + vy * vy)
     chi = math.atan2(vy, vx)
@@ -409,6 +414,7 @@ def _navigator_tick(
     residual: np.ndarray,
     residual_var: np.ndarray,
     yhat: np.ndarray,
+    gm_q: np.ndarray,
     ws: np.ndarray,
     wsV: np.ndarray,
     wsb: np.ndarray,
@@ -421,16 +427,26 @@ def _navigator_tick(
     ok = nk.gather(meas, valid, healthy, ch_type, ch_rep, active_input, u_now, z, z_valid, n_used)
     if not ok:
         return -1
+    # the MLS noise states' driving variance for an average of n_used replicas
+    for i in range(3):
+        a = nav_prm[ns.N_GM_A + i]
+        if n_used[i] > 0:
+            gm_q[i] = (1.0 - a * a) * nav_prm[ns.N_GM_VAR + i] / n_used[i]
     if start:
+        for i in range(NF_NAV):
+            for k in range(NF_NAV):
+                Pt[i, k] = 0.0
         for i in range(NX_NAV):
             xh[i] = truth_nav[i] + nav_prm[ns.N_INIT_ERR + i]
-            for k in range(NX_NAV):
-                Pt[i, k] = nav_prm[ns.N_P0 + i] ** 2 if i == k else 0.0
+            Pt[i, i] = nav_prm[ns.N_P0 + i] ** 2
+        for i in range(3):
+            xh[NX_NAV + i] = 0.0
+            Pt[NX_NAV + i, NX_NAV + i] = nav_prm[ns.N_GM_VAR + i] / max(n_used[i], 1)
         for j in range(b.shape[0]):
             b[j] = 0.0
             for k in range(b.shape[0]):
                 Pb[j, k] = bias_var[j] if j == k else 0.0
-            for i in range(NX_NAV):
+            for i in range(NF_NAV):
                 V[i, j] = 0.0
     else:
         # trapezoidal rule: the mean of the input samples at both ends of the tick
@@ -438,7 +454,8 @@ def _navigator_tick(
             u_mid[i] = 0.5 * (u_prev[i] + u_now[i])
         nk.nf_propagate(
             xh, Pt, V, b, u_mid, dt, g0, nav_prm[ns.N_INPUT_VAR : ns.N_INPUT_VAR + 6],
-            nav_prm[ns.N_WIND_VAR : ns.N_WIND_VAR + 2], bias_type, ws, wsV, Cn,
+            nav_prm[ns.N_WIND_VAR : ns.N_WIND_VAR + 2], nav_prm[ns.N_GM_A : ns.N_GM_A + 3], gm_q,
+            bias_type, ws, wsV, Cn,
         )  # fmt: skip
     for i in range(6):
         u_prev[i] = u_now[i]
@@ -453,6 +470,12 @@ def _navigator_tick(
     if z_valid[7] and z[7] > nav_prm[ns.N_HRADAR]:
         z_valid[7] = False
     nm.measure(xh, geo, yhat, Cn)
+    for i in range(3):
+        yhat[i] += xh[NX_NAV + i]
+    # the airspeed's noise is multiplicative (SDMNAS): its σ follows the predicted speed
+    ias_rel = nav_prm[ns.N_IAS_REL]
+    if ias_rel > 0.0 and z_valid[3]:
+        r_var[3] = (ias_rel * yhat[3]) ** 2 / n_used[3]
     nk.nf_update(
         xh, Pt, V, b, Pb, z, z_valid, r_var, geo, bias_of_meas, residual, residual_var, ws,
         wsb, Cn,
@@ -460,7 +483,7 @@ def _navigator_tick(
     if hrow >= 0:
         _navigator_history(
             truth_nav, xh, Pt, V, b, Pb, bias_type, u_mid if not start else u_now, yhat,
-            residual, hrow, nav_hist,
+            residual, residual_var, ws, hrow, nav_hist,
         )  # fmt: skip
     return nk.divergence(
         truth_nav, xh, nav_prm[ns.N_POSBND], nav_prm[ns.N_VELBND], nav_prm[ns.N_ANGBND]
@@ -468,7 +491,9 @@ def _navigator_tick(
 
 
 @njit(cache=True)
-def _navigator_history(truth_nav, xh, Pt, V, b, Pb, bias_type, u, yhat, residual, row, out):
+def _navigator_history(
+    truth_nav, xh, Pt, V, b, Pb, bias_type, u, yhat, residual, residual_var, ws, row, out
+):
     """Fill the navigator history row (finds.channels.NAVIGATOR_CHANNELS layout)."""
     for i in range(NX_NAV):
         f = _NAV_STATE_OUT[i]
@@ -485,18 +510,73 @@ def _navigator_history(truth_nav, xh, Pt, V, b, Pb, bias_type, u, yhat, residual
         out[row, NAV_SD + i] = math.sqrt(max(p, 0.0)) * f
     for j in range(b.shape[0]):
         t = bias_type[j]
+        if t > 14:
+            continue  # misalignment coefficients have no Table 6 channel
         f = _NAV_TYPE_OUT[t - 1]
         out[row, NAV_BIAS + 2 * (t - 1)] = b[j] * f
         out[row, NAV_BIAS + 2 * (t - 1) + 1] = math.sqrt(max(Pb[j, j], 0.0)) * f
     for i in range(6):
         corr = u[i]
         for j in range(b.shape[0]):
-            if bias_type[j] == i + 1:
-                corr -= b[j]
+            ia, c = nk.input_coupling(bias_type[j], u)
+            if ia == i:
+                corr -= c * b[j]
         out[row, NAV_INPUT + i] = corr * _NAV_TYPE_OUT[i]
+    nis = 0.0
+    dof = 0
     for i in range(8):
         out[row, NAV_OUTPUT + i] = yhat[i] * _NAV_TYPE_OUT[6 + i]
         out[row, NAV_RESIDUAL + i] = residual[i] * _NAV_TYPE_OUT[6 + i]
+        if math.isfinite(residual[i]):
+            nis += residual[i] * residual[i] / residual_var[i]
+            dof += 1
+    out[row, NAV_NIS] = nis
+    out[row, NAV_NIS_DOF] = dof
+    out[row, NAV_NEES] = _nees(truth_nav, xh, Pt, V, Pb, ws)
+
+
+@njit(cache=True)
+def _nees(truth_nav, xh, Pt, V, Pb, ws) -> float:
+    """eᵀ P⁻¹ e of the 11 navigation states, P = P̃ + V P_b Vᵀ marginalised over the MLS
+    noise states (``ws`` scratch (9, NF, NF))."""
+    n = NX_NAV
+    nb = Pb.shape[0]
+    P = ws[7]
+    e = ws[8][0]
+    for i in range(n):
+        e[i] = truth_nav[i] - xh[i]
+        if 6 <= i <= 8:
+            e[i] = nk.wrap(e[i])
+        for k in range(n):
+            acc = Pt[i, k]
+            for j in range(nb):
+                vj = V[i, j]
+                if vj != 0.0:
+                    for m in range(nb):
+                        acc += vj * Pb[j, m] * V[k, m]
+            P[i, k] = acc
+    # Cholesky in place (lower), then ‖L⁻¹ e‖²
+    for j in range(n):
+        d = P[j, j]
+        for k in range(j):
+            d -= P[j, k] * P[j, k]
+        if d <= 0.0:
+            return np.nan
+        d = math.sqrt(d)
+        P[j, j] = d
+        for i in range(j + 1, n):
+            acc = P[i, j]
+            for k in range(j):
+                acc -= P[i, k] * P[j, k]
+            P[i, j] = acc / d
+    out = 0.0
+    for i in range(n):
+        acc = e[i]
+        for k in range(i):
+            acc -= P[i, k] * e[k]
+        e[i] = acc / P[i, i]
+        out += e[i] * e[i]
+    return out
 
 
 @njit(cache=True)
@@ -625,9 +705,10 @@ def _fly_kernel(
     nav_on = False
     nav_start = False
     nb = nav_bias_type.shape[0]
-    xh = np.zeros(NX_NAV)
-    Pt = np.zeros((NX_NAV, NX_NAV))
-    Vn = np.zeros((NX_NAV, nb))
+    xh = np.zeros(NF_NAV)
+    Pt = np.zeros((NF_NAV, NF_NAV))
+    Vn = np.zeros((NF_NAV, nb))
+    gm_q = np.zeros(3)
     bh = np.zeros(nb)
     Pb = np.zeros((nb, nb))
     u_prev = np.zeros(6)
@@ -640,12 +721,13 @@ def _fly_kernel(
     residual = np.zeros(8)
     residual_var = np.zeros(8)
     yhat = np.zeros(8)
-    nav_ws = np.zeros((9, NX_NAV, NX_NAV))
-    nav_wsV = np.zeros((2, NX_NAV, nb))
+    nav_ws = np.zeros((9, NF_NAV, NF_NAV))
+    nav_wsV = np.zeros((2, NF_NAV, nb))
     nav_wsb = np.zeros((3, nb))
     Cn = np.zeros((3, 3))
     truth_nav = np.zeros(NX_NAV)
     healthy = np.ones(n_ch, dtype=np.bool_)
+    nav_valid = np.zeros(n_ch, dtype=np.bool_)
     ch_type = np.zeros(n_ch, dtype=np.int64)
     ch_rep = np.zeros(n_ch, dtype=np.int64)
     for c in range(n_ch):
@@ -1116,11 +1198,18 @@ def _fly_kernel(
             truth_nav[8] = path.wrap_pi(x_start[SPSI])
             truth_nav[9] = wind[0]
             truth_nav[10] = wind[1]
+            # an output at its stop limit (eq. 8) says only "beyond": the filter skips it
+            # (the airspeed sits at SLIMAS' 100 kt floor in the rollout)
+            for c in range(n_ch):
+                nav_valid[c] = valid[c]
+                limited = ch_type[c] >= 7 and ch_i[c, sk.CI_LIMITER] == 1
+                if limited and (meas[c] <= ch_f[c, sk.CF_LO] or meas[c] >= ch_f[c, sk.CF_HI]):
+                    nav_valid[c] = False
             code = _navigator_tick(
-                nav_start, t, dt, g0, x_start, truth_nav, meas, valid, healthy, ch_type,
+                nav_start, t, dt, g0, x_start, truth_nav, meas, nav_valid, healthy, ch_type,
                 ch_rep, active_input, nav_prm, nav_bias_type, nav_bias_var, nav_bias_of_meas,
                 nav_geo, xh, Pt, Vn, bh, Pb, u_prev, u_now, u_mid, z_nav, z_valid, n_used,
-                r_var, residual, residual_var, yhat, nav_ws, nav_wsV, nav_wsb, Cn, hrow,
+                r_var, residual, residual_var, yhat, gm_q, nav_ws, nav_wsV, nav_wsb, Cn, hrow,
                 nav_hist,
             )  # fmt: skip
             if code >= 0:
@@ -1326,7 +1415,9 @@ def fly(cfg: FindsConfig) -> RunResult:
     nav_prm, nav_bias_type, nav_bias_var, nav_bias_of_meas = ns.navigator_arrays(cfg)
     mls_geo = mls.geometry(cfg.sensors.mls)
     # the filter's antennas and the radar altimeter at the main gear (as the sensor reads)
-    nav_geo = np.concatenate([mls_geo[: mls.EL_Z + 1], [prm[_P_X_MAIN], 0.0, prm[_P_Z_GEAR]]])
+    nav_geo = np.concatenate(
+        [mls_geo[: mls.EL_Z + 1], [prm[_P_X_MAIN], prm[_P_Y_MAIN], prm[_P_Z_GEAR]]]
+    )
     nav_hist = np.full((n_hist if prog.navigator else 1, N_NAV_KERNEL_CHANNELS + 4), np.nan)
     seg = route.seg.copy()
 

@@ -20,6 +20,7 @@ from finds.config import (
     FailuresConfig,
     FailureSpec,
     FindsConfig,
+    NavigatorConfig,
     ProgramConfig,
     RouteConfig,
     RunwayConfig,
@@ -156,6 +157,19 @@ FIG7 = FindsConfig(
     route=SAMPLE_ROUTE,
     sensors=FIG7_SENSORS,
     failures=FIG7_FAILURES,
+    # FILTIN: IIMUF=1, INOBPS=1..6
+    navigator=replace(
+        NavigatorConfig(),
+        use_imu_attitude=True,
+        bias_states=(
+            "accel_x",
+            "accel_y",
+            "accel_z",
+            "rate_gyro_p",
+            "rate_gyro_q",
+            "rate_gyro_r",
+        ),
+    ),
 )
 
 
@@ -352,7 +366,8 @@ NW4 = "(NW = len(route.latitude_deg) = 4)"
             "navigator.bias_states[1]='compass': must be one of 'accel_x', 'accel_y', 'accel_z',"
             " 'rate_gyro_p', 'rate_gyro_q', 'rate_gyro_r', 'mls_azimuth', 'mls_elevation',"
             " 'mls_range', 'airspeed', 'attitude_phi', 'attitude_theta', 'attitude_psi',"
-            " 'radar_altimeter'",
+            " 'radar_altimeter', 'rate_gyro_misalignment', 'accelerometer_misalignment',"
+            " 'rate_gyro_scale_factor', 'accelerometer_scale_factor'",
         ),
         (
             ["navigator.initial_sd=[1,2]"],

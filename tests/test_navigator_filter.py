@@ -87,14 +87,18 @@ def _run_filter(truth, seed, t0=40.0, t1=240.0):
     k0, k1 = np.searchsorted(t, t0), np.searchsorted(t, t1)
     sdx = np.array([15.0, 15.0, 5.0, 1.5, 1.5, 1.5, 0.1 * DEG, 0.1 * DEG, 0.2 * DEG, 0.5, 0.5])
     sdp = np.array([40.0, 40.0, 30.0, 4.0, 4.0, 1.25, 0.5 * DEG, 0.5 * DEG, 1.5 * DEG, 0.75, 0.75])
-    xh = xt[k0] + sdx * rng.standard_normal(nm.NX)
-    Pt = np.diag(sdp**2)
+    # the 14-state filter: the synthetic MLS noise is white, so its noise states stay zero
+    xh = np.zeros(nk.NF)
+    xh[: nm.NX] = xt[k0] + sdx * rng.standard_normal(nm.NX)
+    Pt = np.zeros((nk.NF, nk.NF))
+    Pt[: nm.NX, : nm.NX] = np.diag(sdp**2)
+    gm_a, gm_q = np.zeros(3), np.zeros(3)
     nb = len(BIAS_TYPES)
-    V = np.zeros((nm.NX, nb))
+    V = np.zeros((nk.NF, nb))
     b = np.zeros(nb)
     Pb = np.diag((1.5 * BIAS_SD) ** 2)
-    ws = np.zeros((9, nm.NX, nm.NX))
-    wsV = np.zeros((2, nm.NX, nb))
+    ws = np.zeros((9, nk.NF, nk.NF))
+    wsV = np.zeros((2, nk.NF, nb))
     wsb = np.zeros((3, nb))
     C = np.zeros((3, 3))
     input_var = np.array([SIG_ACC**2] * 3 + [SIG_GYRO**2] * 3)
@@ -114,7 +118,9 @@ def _run_filter(truth, seed, t0=40.0, t1=240.0):
             + b_true
             + np.concatenate([SIG_ACC * rng.standard_normal(3), SIG_GYRO * rng.standard_normal(3)])
         )
-        nk.nf_propagate(xh, Pt, V, b, u_meas, DT, G0, input_var, wind_rate, BIAS_TYPES, ws, wsV, C)
+        nk.nf_propagate(
+            xh, Pt, V, b, u_meas, DT, G0, input_var, wind_rate, gm_a, gm_q, BIAS_TYPES, ws, wsV, C
+        )
         nm.measure(xt[k + 1], geo, y, C)
         z[:] = y + SIG_Y * rng.standard_normal(nm.NY)
         valid = np.ones(nm.NY, dtype=np.bool_)
@@ -122,8 +128,8 @@ def _run_filter(truth, seed, t0=40.0, t1=240.0):
         nk.nf_update(
             xh, Pt, V, b, Pb, z, valid, r_var, geo, bias_of_meas, residual, residual_var, ws, wsb, C
         )
-        xc = xh  # x̂ is the bias-compensated estimate
-        P = Pt + V @ Pb @ V.T
+        xc = xh[: nm.NX]  # x̂ is the bias-compensated estimate
+        P = (Pt + V @ Pb @ V.T)[: nm.NX, : nm.NX]
         e = xt[k + 1] - xc
         e[nm.PSI] = nk.wrap(e[nm.PSI])
         nees.append(e @ np.linalg.solve(P, e))

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from finds.aircraft import kernels as ak
@@ -33,9 +33,9 @@ from finds.aircraft.model import (
 from finds.config import AircraftConfig
 from finds.environment import mls
 from finds.navigator import model as nm
-from finds.units import G0, KT
+from finds.units import DEG, G0, KT
 
-GEO = np.concatenate([mls.default_geometry()[:6], [-0.6, 0.0, 2.9]])  # antennas + RA antenna
+GEO = np.concatenate([mls.default_geometry()[:6], [-0.6, 2.6, 2.9]])  # antennas + main gear
 
 
 def _fd_jacobian(fun, x, eps=1e-4):
@@ -96,6 +96,8 @@ def test_process_jacobians(x, u):
 @settings(deadline=None, max_examples=100)
 @given(states)
 def test_measurement_jacobian(x):
+    # the radar altimeter reads the lower main gear: h has a kink at φ = 0
+    assume(abs(x[nm.PHI]) > 1e-4)
     C = np.zeros((3, 3))
 
     def h(xx):
@@ -165,3 +167,24 @@ def test_strapdown_equations_follow_the_truth_aircraft():
     np.testing.assert_allclose(xn[:3], truth[:3], atol=0.5)  # metres after 10 s
     np.testing.assert_allclose(xn[3:6], truth[3:6], atol=0.1)  # m/s
     np.testing.assert_allclose(xn[6:9], truth[6:9], atol=2e-3)  # rad
+
+
+@pytest.mark.parametrize("roll_deg", [-7.0, 0.0, 4.0])
+def test_radar_altimeter_reads_the_lower_main_gear(roll_deg):
+    """The filter's RA model is the truth sensor's: the lower of the two main-gear points."""
+    from finds.aircraft.model import P
+
+    prm = aircraft_params(AircraftConfig())
+    geo = np.concatenate(
+        [mls.default_geometry()[:6], [prm[P["x_main"]], prm[P["y_main"]], prm[P["z_gear"]]]]
+    )
+    x = np.zeros(nm.NX)
+    x[nm.Z], x[nm.PHI], x[nm.THE], x[nm.PSI] = -12.0, roll_deg * DEG, 3.0 * DEG, 0.4
+    y = np.zeros(nm.NY)
+    C = np.zeros((3, 3))
+    nm.measure(x, geo, y, C)
+    xs = np.zeros(N_STATE)
+    xs[SZ], xs[SPHI], xs[STHE], xs[SPSI] = x[nm.Z], x[nm.PHI], x[nm.THE], x[nm.PSI]
+    Cb = np.zeros((3, 3))
+    ak.dcm_body_from_runway(xs[SPHI], xs[STHE], xs[SPSI], Cb)
+    assert y[nm.Y_RA] == pytest.approx(ak.main_gear_height(xs, Cb, prm), abs=1e-12)

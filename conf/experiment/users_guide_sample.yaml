@@ -4,6 +4,7 @@
 defaults:
   - override /route: users_guide_sample   # STARTER
   - override /failures: users_guide_el2_bias   # FPMLS: TFML(5,2)=75.0
+  - override /navigator: users_guide_sample    # FILTIN
 
 program:
   # PROGCN. Fig. 7 has FILTER=T and IEST=1 (run the navigator, guide on its estimates).

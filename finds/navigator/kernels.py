@@ -45,6 +45,53 @@ from numba import njit
 from finds.navigator import model as nm
 
 NX = nm.NX
+# filter state: the 11 navigation states and three first-order Gauss-Markov states for the
+# time-correlated MLS noise of the averaged azimuth, elevation and range
+G_AZ, G_EL, G_RNG = NX, NX + 1, NX + 2
+NF = NX + 3
+
+# bias types beyond Table 1: the six off-diagonal misalignment coefficients m_ik of a triad,
+# u_i,measured = u_i + m_ik u_k, in the pair order (x,y), (x,z), (y,x), (y,z), (z,x), (z,y)
+# (15..20 rate gyros, 21..26 accelerometers), and the scale-factor errors s_i,
+# u_i,measured = (1 + s_i) u_i (27..29 rate gyros p, q, r, 30..32 accelerometers x, y, z)
+T_RG_MISALIGN = 15
+T_LA_MISALIGN = 21
+T_RG_SCALE = 27
+T_LA_SCALE = 30
+N_TYPES = 32
+PAIR_I = np.array([0, 0, 1, 1, 2, 2], dtype=np.int64)
+PAIR_K = np.array([1, 2, 0, 2, 0, 1], dtype=np.int64)
+
+
+@njit(cache=True)
+def input_coupling(t: int, u: np.ndarray) -> tuple[int, float]:
+    """(input index, coefficient) of bias type ``t`` in the measured inputs: a bias of type
+    1..6 adds 1·b to its own input; a misalignment coefficient adds u_k·b to input i, a
+    scale-factor error u_i·b to input i."""
+    if 1 <= t <= 6:
+        return t - 1, 1.0
+    if T_RG_MISALIGN <= t < T_RG_MISALIGN + 6:
+        m = t - T_RG_MISALIGN
+        return 3 + PAIR_I[m], u[3 + PAIR_K[m]]
+    if T_LA_MISALIGN <= t < T_LA_MISALIGN + 6:
+        m = t - T_LA_MISALIGN
+        return PAIR_I[m], u[PAIR_K[m]]
+    if T_RG_SCALE <= t < T_RG_SCALE + 3:
+        return 3 + t - T_RG_SCALE, u[3 + t - T_RG_SCALE]
+    if T_LA_SCALE <= t < T_LA_SCALE + 3:
+        return t - T_LA_SCALE, u[t - T_LA_SCALE]
+    return -1, 0.0
+
+
+@njit(cache=True)
+def correct_inputs(u_meas: np.ndarray, b: np.ndarray, bias_type: np.ndarray, u: np.ndarray) -> None:
+    """u = the measured inputs corrected by the input bias and misalignment estimates."""
+    for i in range(nm.NU):
+        u[i] = u_meas[i]
+    for j in range(b.shape[0]):
+        i, c = input_coupling(bias_type[j], u_meas)
+        if i >= 0:
+            u[i] -= c * b[j]
 
 
 @njit(cache=True)
@@ -177,6 +224,8 @@ def nf_propagate(
     g: float,
     input_var: np.ndarray,
     wind_var_rate: np.ndarray,
+    gm_a: np.ndarray,
+    gm_q: np.ndarray,
     bias_type: np.ndarray,
     ws: np.ndarray,
     wsV: np.ndarray,
@@ -185,10 +234,12 @@ def nf_propagate(
     """Propagate x̂, P̃ and V over dt with the measured inputs corrected by b̂.
 
     ``input_var`` holds the per-sample variances of the 6 inputs (Σ_u), ``wind_var_rate``
-    the wind random-walk variance rates (m²/s³), ``bias_type`` the Table 1 sensor type of
-    each bias state. ``ws`` is scratch (9, NX, NX)-shaped storage, ``wsV`` (2, NX, nb).
+    the wind random-walk variance rates (m²/s³), ``gm_a`` and ``gm_q`` the transition
+    factors and driving variances per tick of the MLS noise states, ``bias_type`` the sensor
+    type of each bias state. ``ws`` is scratch (9, NF, NF)-shaped storage, ``wsV``
+    (2, NF, nb).
     """
-    n = NX
+    n = NF
     nb = b.shape[0]
     F = ws[0]
     Phi = ws[1]
@@ -199,12 +250,7 @@ def nf_propagate(
     xm = ws[5][1]
     u = ws[5][2][: nm.NU]
     Bd = wsV[0]
-    for i in range(nm.NU):
-        u[i] = u_meas[i]
-    for j in range(nb):
-        t = bias_type[j]
-        if 1 <= t <= 6:
-            u[t - 1] -= b[j]
+    correct_inputs(u_meas, b, bias_type, u)
     nm.jacobians(xh, u, F, G)
     # Φ = I + F dt + F² dt²/2
     for i in range(n):
@@ -221,17 +267,23 @@ def nf_propagate(
             Qd[i, k] = acc * dt * dt
     Qd[nm.WX, nm.WX] += wind_var_rate[0] * dt
     Qd[nm.WY, nm.WY] += wind_var_rate[1] * dt
-    for i in range(n):
-        for j in range(nb):
-            t = bias_type[j]
-            Bd[i, j] = -G[i, t - 1] * dt if 1 <= t <= 6 else 0.0
+    # the MLS noise states: exact first-order Gauss-Markov transition
+    for i in range(3):
+        Phi[G_AZ + i, G_AZ + i] = gm_a[i]
+        Qd[G_AZ + i, G_AZ + i] = gm_q[i]
+    for j in range(nb):
+        ia, c = input_coupling(bias_type[j], u_meas)
+        for i in range(n):
+            Bd[i, j] = -G[i, ia] * c * dt if ia >= 0 else 0.0
     # x̂: midpoint (RK2) integration with the inputs held
     nm.dynamics(xh, u, g, k1, C)
-    for i in range(n):
+    for i in range(NX):
         xm[i] = xh[i] + 0.5 * dt * k1[i]
     nm.dynamics(xm, u, g, k1, C)
-    for i in range(n):
+    for i in range(NX):
         xh[i] += dt * k1[i]
+    for i in range(3):
+        xh[G_AZ + i] *= gm_a[i]
     propagate_linear(xh, Pt, V, Phi, Qd, Bd, tmp, wsV[1])
 
 
@@ -260,9 +312,9 @@ def nf_update(
     sequential innovations (each about the estimate updated by the measurements before it)
     and their variances go to ``residual`` and ``residual_var`` (NaN where not valid): they
     are independent, so their normalised squares sum to the NIS. ``ws`` scratch
-    (9, NX, NX), ``wsb`` (3, nb).
+    (9, NF, NF), ``wsb`` (3, nb). The MLS measurements include the noise states.
     """
-    n = NX
+    n = NF
     H = ws[6][: nm.NY]
     x0 = ws[5][3]
     y0 = ws[5][4][: nm.NY]
@@ -273,6 +325,9 @@ def nf_update(
     SPb = wsb[2]
     nm.measure(xh, geo, y0, C)
     nm.measure_jacobian(xh, geo, H)
+    for i in range(3):
+        y0[nm.Y_AZ + i] += xh[G_AZ + i]
+        H[nm.Y_AZ + i, G_AZ + i] = 1.0
     for i in range(n):
         x0[i] = xh[i]
     for i in range(nm.NY):

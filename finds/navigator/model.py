@@ -14,7 +14,8 @@ uses the same frame, finds/aircraft/kernels.py). Measurements (NYMAX = 8, Table 
 MLS azimuth, elevation (planar angles seen from their antennas, as
 :func:`finds.environment.mls.angles`), DME range (slant range from the azimuth antenna),
 true airspeed |v − w| with the vertical wind taken as zero, the Euler angles, and the
-height above the runway of a radar-altimeter antenna at body position ``ra_body``.
+height above the runway of the lower of the body points (x_b, ±y_b, z_b) in ``geo[G_RA:]``
+(the radar altimeter reads the main gear, as the truth's sensor does).
 """
 
 from __future__ import annotations
@@ -136,7 +137,8 @@ def measure(x: np.ndarray, geo: np.ndarray, y: np.ndarray, C: np.ndarray) -> Non
     y[Y_THE] = x[THE]
     y[Y_PSI] = x[PSI]
     dcm_runway_from_body(x[PHI], x[THE], x[PSI], C)
-    zr = x[Z] + C[2, 0] * geo[G_RA] + C[2, 1] * geo[G_RA + 1] + C[2, 2] * geo[G_RA + 2]
+    # the lower of the two points (xb, ±yb, zb): the radar altimeter reads the main gear
+    zr = x[Z] + C[2, 0] * geo[G_RA] + abs(C[2, 1]) * geo[G_RA + 1] + C[2, 2] * geo[G_RA + 2]
     y[Y_RA] = -zr
 
 
@@ -177,6 +179,8 @@ def measure_jacobian(x: np.ndarray, geo: np.ndarray, H: np.ndarray) -> None:
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     rx, ry, rz = geo[G_RA], geo[G_RA + 1], geo[G_RA + 2]
+    if sf < 0.0:  # the lower point is at -yb
+        ry = -ry
     H[Y_RA, Z] = -1.0
     # row 2: (-st, sf ct, cf ct)
     H[Y_RA, PHI] = -(cf * ct * ry - sf * ct * rz)

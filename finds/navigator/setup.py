@@ -4,11 +4,18 @@ The filter turns on with the MLS (users' guide Fig. 9: MLS turn-on and filter-de
 turn-on at 35.25 s). Its initial estimate is the true state plus an error drawn from
 SDXIC (stream ``("navigator", "initial_error")``), with the covariance diag(SDPIC²); the
 bias filter starts at b̂ = 0 with diag(PBF0I²). Noise levels follow SIG, whose guide
-defaults come from the sensor suite: SDNLA and SDNRG per input sample, 2·SDNML for the
-time-correlated MLS (FINDS' own allowance for the correlation, Fig. 8 Table III), SDMNAS
-of the approach speed AIRSPE for the IAS, SDNAG for the attitude, SDNRA for the radar
-altimeter. An attitude gyro's normal operating bias that is not a bias state is added in
-quadrature to its noise.
+defaults come from the sensor suite: SDNLA and SDNRG per input sample, SDNML for the MLS,
+SDMNAS of the predicted airspeed for the IAS (its noise is multiplicative), SDNAG for the
+attitude, SDNRA for the radar altimeter. An attitude gyro's normal operating bias that is
+not a bias state is added in quadrature to its noise. An output at its stop limit is not
+used (the engine skips it).
+
+The MLS noise is time-correlated (IWHMLS=0: first-order Gauss-Markov, correlation time
+τ): the filter carries it as three Gauss-Markov states of the averaged azimuth, elevation
+and range noise, with a = exp(−dt/τ), σ² = SIG²/n per average of n replicas, and a white
+floor of (0.01 σ)² on the measurement. FINDS 3.0 instead doubled σ (Fig. 8 Table III);
+docs/navigator.md shows the over-confidence that leaves. With white MLS noise (IWHMLS=1)
+the noise states stay at zero and σ is the measurement's white noise.
 """
 
 from __future__ import annotations
@@ -19,6 +26,7 @@ import numpy as np
 
 from finds import streams
 from finds.config import FindsConfig
+from finds.navigator import kernels as nk
 from finds.navigator import model as nm
 from finds.sensors.catalog import BY_NAME
 from finds.units import DEG, G0, KT
@@ -38,7 +46,11 @@ N_WIND_VAR = 13  # 2 wind random-walk variance rates
 N_MEAS_VAR = 15  # 8 per-replica measurement variances (Table 1 order)
 N_INIT_ERR = 23  # 11 initial estimation errors (drawn)
 N_P0 = 34  # 11 initial standard deviations
-N_NAV_PRM = 45
+N_GM_A = 45  # 3 MLS noise-state transition factors a = exp(-dt/τ) (0: white MLS noise)
+N_GM_VAR = 48  # 3 MLS noise variances of one replica (σ²)
+N_IAS_REL = 51  # SDMNAS as a fraction: the IAS σ is this times the predicted airspeed
+N_NAV_PRM = 52
+MLS_WHITE_FLOOR = 1e-4  # white measurement variance of correlated MLS, in units of σ²
 
 # Table 1 sensor type of each filter measurement (az, el, rng, IAS, φ, θ, ψ, RA)
 MEAS_TYPE = np.array([7, 8, 9, 10, 11, 12, 13, 14], dtype=np.int64)
@@ -70,14 +82,75 @@ def noise_levels(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray]:
     else:
         mls_sd = np.asarray(s.mls.noise_sd[:3]) * np.array([DEG, DEG, 1.0])
         att = np.asarray(s.attitude_gyro.noise_sd_deg[:3]) * DEG
-        biased = {BY_NAME[n].index for n in nav.bias_states}
+        biased = {BY_NAME[n].index for n in nav.bias_states if n in BY_NAME}
         att_bias = np.asarray(s.attitude_gyro.bias_sd_deg[:3]) * DEG
         for i in range(3):
             if 11 + i not in biased:
                 att[i] = math.hypot(att[i], att_bias[i])
         ias = s.airspeed.noise_sd_percent[0] / 100.0 * cfg.aircraft.airspeed_kt * KT
-        meas = np.concatenate([2.0 * mls_sd, [ias], att, [s.radar_altimeter.noise_sd_m[0]]])
+        meas = np.concatenate([mls_sd, [ias], att, [s.radar_altimeter.noise_sd_m[0]]])
     return np.concatenate([acc, gyro]), meas
+
+
+# misalignment angle (SDTM order xy, xz, yx, yz, zx, zy) behind each off-diagonal
+# coefficient m_ik in the pair order of finds.navigator.kernels.PAIR_I/PAIR_K: eq. (2)'s
+# T_M has m_01 = -θyz, m_02 = θzy, m_10 = θxz, m_12 = θzx, m_20 = -θxy, m_21 = θyx
+_PAIR_ANGLE = (3, 5, 1, 4, 0, 2)
+
+
+def matched_bias_sd(cfg: FindsConfig) -> np.ndarray:
+    """Prior σ (SI, Table 1 order) of the biases the filter sees, from the sensor models:
+    an input's bias is the active replica's (replica 1: SDBLA, SDBRG), an output's the
+    bias of the average of its replicas (SDBML, SDBAS, SDBAG, SDBRA: √(Σ σ_r²)/n)."""
+    s = cfg.sensors
+
+    def averaged(values, n_axes: int, axis: int, replicas: int) -> float:
+        v = np.asarray(values, dtype=np.float64)
+        n = max(replicas, 1)
+        return float(np.sqrt(np.sum(v[axis : n * n_axes : n_axes][:n] ** 2)) / n)
+
+    out = np.zeros(14)
+    out[0:3] = np.asarray(s.accelerometer.bias_sd_g[:3]) * G0
+    out[3:6] = np.asarray(s.rate_gyro.bias_sd_dps[:3]) * DEG
+    for i, f in enumerate((DEG, DEG, 1.0)):
+        out[6 + i] = averaged(s.mls.bias_sd, 3, i, s.mls.replicas) * f
+    out[9] = averaged(s.airspeed.bias_sd_mps, 1, 0, s.airspeed.replicas)
+    for i in range(3):
+        out[10 + i] = averaged(s.attitude_gyro.bias_sd_deg, 3, i, s.attitude_gyro.replicas) * DEG
+    out[13] = averaged(s.radar_altimeter.bias_sd_m, 1, 0, s.radar_altimeter.replicas)
+    return out
+
+
+def bias_layout(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray]:
+    """(bias type of each bias-filter state, prior variances (SI)) from INOBPS and PBF0I
+    (PBF0I = [] takes them from the sensor models, :func:`matched_bias_sd`); a misalignment
+    entry expands to its triad's six coefficients with SDTM priors, a scale-factor entry to
+    its three errors with SDSF priors."""
+    nav, s = cfg.navigator, cfg.sensors
+    bias_sd = np.asarray(nav.bias_sd) * TYPE_TO_SI if nav.bias_sd else matched_bias_sd(cfg)
+    types: list[int] = []
+    var: list[float] = []
+    for name in nav.bias_states:
+        if name in ("rate_gyro_scale_factor", "accelerometer_scale_factor"):
+            gyro = name == "rate_gyro_scale_factor"
+            section = s.rate_gyro if gyro else s.accelerometer
+            base = nk.T_RG_SCALE if gyro else nk.T_LA_SCALE
+            for i in range(3):
+                types.append(base + i)
+                var.append((0.01 * float(section.scale_factor_sd_percent[i])) ** 2)
+        elif name in ("rate_gyro_misalignment", "accelerometer_misalignment"):
+            gyro = name == "rate_gyro_misalignment"
+            section = s.rate_gyro if gyro else s.accelerometer
+            base = nk.T_RG_MISALIGN if gyro else nk.T_LA_MISALIGN
+            sd = np.asarray(section.misalignment_sd_deg, dtype=np.float64) * DEG
+            for m in range(6):
+                types.append(base + m)
+                var.append(float(sd[_PAIR_ANGLE[m]]) ** 2)
+        else:
+            t = BY_NAME[name].index
+            types.append(t)
+            var.append(float(bias_sd[t - 1]) ** 2)
+    return np.array(types, dtype=np.int64), np.array(var, dtype=np.float64)
 
 
 def navigator_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -95,15 +168,21 @@ def navigator_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, np.ndarr
     p[N_INPUT_VAR : N_INPUT_VAR + 6] = inputs**2
     p[N_WIND_VAR : N_WIND_VAR + 2] = np.asarray(nav.wind_noise_sd_mps) ** 2
     p[N_MEAS_VAR : N_MEAS_VAR + 8] = meas**2
+    s = cfg.sensors
+    if not nav.measurement_noise_sd:
+        p[N_IAS_REL] = s.airspeed.noise_sd_percent[0] / 100.0
+    if not s.mls.white_noise:
+        dt_mls = s.mls.sample_time_s or prog.dt_s
+        p[N_GM_A : N_GM_A + 3] = math.exp(-dt_mls / s.mls.noise_correlation_time_s)
+        p[N_GM_VAR : N_GM_VAR + 3] = meas[:3] ** 2
+        p[N_MEAS_VAR : N_MEAS_VAR + 3] = MLS_WHITE_FLOOR * meas[:3] ** 2
     sdx = np.asarray(nav.initial_error_sd) * STATE_TO_SI
     draw = streams.stream(prog.seed, "navigator", "initial_error").standard_normal(nm.NX)
     p[N_INIT_ERR : N_INIT_ERR + nm.NX] = sdx * draw
     p[N_P0 : N_P0 + nm.NX] = np.asarray(nav.initial_sd) * STATE_TO_SI
-    bias_type = np.array([BY_NAME[n].index for n in nav.bias_states], dtype=np.int64)
-    bias_sd = np.asarray(nav.bias_sd) * TYPE_TO_SI
-    bias_var = np.array([bias_sd[t - 1] ** 2 for t in bias_type])
+    bias_type, bias_var = bias_layout(cfg)
     bias_of_meas = -np.ones(nm.NY, dtype=np.int64)
     for j, t in enumerate(bias_type):
-        if t >= 7:
+        if 7 <= t <= 14:
             bias_of_meas[t - 7] = j
     return p, bias_type, bias_var.reshape(-1), bias_of_meas

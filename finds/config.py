@@ -359,6 +359,21 @@ class NavigatorConfig:
     """
 
     use_imu_attitude: bool = False  # IIMUF: update with the attitude gyros
+    # ICNTRL = 0: the failure detectors run with the filter (1: the filter alone)
+    detectors: bool = True
+    window_s: float = 1.0  # WINDOW: decision window
+    # KMXEWH: detector estimation windows in WINDOWs (Table 1 order: 6 inputs, 8 outputs)
+    estimation_windows: tuple[int, ...] = (3,) * 6 + (1,) * 8
+    healing_windows: int = 3  # KMXHLR
+    failure_prior: tuple[float, ...] = (1e-5 / 22,) * 14  # PRIORI
+    dual_failure_prior: tuple[float, ...] = ((1e-5 / 22) ** 2,) * 3  # PRIORJ (MLS az, el, rng)
+    # BTHRSH, FTHRSH: healing thresholds (guide units, Table 1 order)
+    bias_threshold: tuple[float, ...] = (
+        0.3, 0.3, 0.3, 8.34e-5, 8.34e-5, 8.34e-5, 0.09, 0.09, 9.0, 1.7, 0.3, 0.3, 0.3, 0.6,
+    )  # fmt: skip
+    failure_threshold: tuple[float, ...] = (
+        0.5, 0.5, 0.5, 0.1, 0.1, 0.1, 0.1, 0.1, 30.0, 3.0, 0.5, 0.5, 0.5, 1.0,
+    )  # fmt: skip
     # INOBPS, sensor names of the bias filter's states, and optionally the misalignment
     # coefficients of the input triads (INPUT_ERROR_STATES)
     bias_states: tuple[str, ...] = ()
@@ -965,6 +980,13 @@ RULES: dict[str, Callable[[Any], str | None]] = {
     "navigator.velocity_bound_mps": POSITIVE,
     "navigator.angle_bound_deg": POSITIVE,
     "navigator.radar_height_m": POSITIVE,
+    "navigator.window_s": _range(0.0, 10.0, lo_open=True),
+    "navigator.estimation_windows": _range(1, 20),
+    "navigator.healing_windows": _range(1, 60),
+    "navigator.failure_prior": _range(0.0, 1.0, lo_open=True, hi_open=True),
+    "navigator.dual_failure_prior": _range(0.0, 1.0, lo_open=True, hi_open=True),
+    "navigator.bias_threshold": NON_NEGATIVE,
+    "navigator.failure_threshold": POSITIVE,
     "run.seeds": _range(1, 1_000_000),
     "run.batch_size": _range(0),
     "run.batch": _range(0),
@@ -980,6 +1002,11 @@ _NAVIGATOR_LENGTHS = (
     ("measurement_noise_sd", (0, 8), "Table 1 measurements (NYMAX)"),
     ("bias_sd", (0, 14), "Table 1 sensor types (NFMAX)"),
     ("initial_error_sd", (11,), "Table 1 states (NX)"),
+    ("estimation_windows", (14,), "Table 1 sensor types (NFMAX)"),
+    ("failure_prior", (14,), "Table 1 sensor types (NFMAX)"),
+    ("dual_failure_prior", (3,), "MLS azimuth, elevation, range"),
+    ("bias_threshold", (14,), "Table 1 sensor types (NFMAX)"),
+    ("failure_threshold", (14,), "Table 1 sensor types (NFMAX)"),
     ("initial_sd", (11,), "Table 1 states (NX)"),
 )
 

@@ -88,6 +88,7 @@ from finds.guidance import autopilot as ap
 from finds.guidance import path
 from finds.guidance.autopilot import G
 from finds.guidance.route import build_route
+from finds.navigator import detect as dt_mod
 from finds.navigator import kernels as nk
 from finds.navigator import model as nm
 from finds.navigator import setup as ns
@@ -171,6 +172,12 @@ NF_NAV = nk.NF
 _NAV_STATE_OUT = np.array([1.0] * 6 + [1.0 / DEG] * 3 + [1.0] * 2)
 _NAV_TYPE_OUT = np.array([1.0] * 3 + [1.0 / DEG] * 5 + [1.0, 1.0] + [1.0 / DEG] * 3 + [1.0])
 _EV_FILTER_ON = int(Event.FILTER_DETECTOR_TURN_ON)
+_EV_SINGULAR_DETECTION = int(Event.SINGULAR_DETECTION)
+_EV_FILTER_COLLAPSED = int(Event.FILTER_COLLAPSED)
+_EV_SENSOR_HEALED = int(Event.SENSOR_HEALED)
+_EV_FILTER_EXPANDED = int(Event.FILTER_EXPANDED)
+_DESC_FAILURE_LEVEL = DESC["failure_level"]
+_DESC_FAILURE_LEVEL_SD = DESC["failure_level_sd"]
 _EV_DIVERGENT = int(Event.FILTER_DIVERGENT)
 _EV_ABORT = int(Event.MISSION_ABORT)
 
@@ -491,6 +498,84 @@ def _navigator_tick(
 
 
 @njit(cache=True)
+def _detect(
+    t,
+    dt,
+    meas,
+    valid,
+    healthy,
+    ch_type,
+    ch_rep,
+    nav_prm,
+    det_prm,
+    det_sig,
+    yhat,
+    residual,
+    residual_var,
+    sigma2,
+    dstate,
+    wring,
+    wcount,
+    whead,
+    pring,
+    iring,
+    icount,
+    ihead,
+    out,
+    n_ev,
+    obs,
+    ev_t,
+    ev_code,
+    ev_ints,
+    ev_f,
+):
+    """The output detectors after the filter's update; isolation removes a replica from the
+    filter's average (events 15, 18), healing readmits it (events 17, 19)."""
+    for m in range(8):
+        sigma2[m] = det_sig[0, m]
+    if det_sig[0, 3] < 0.0:  # multiplicative airspeed noise: σ = SDMNAS × predicted speed
+        sigma2[3] = -det_sig[0, 3] * yhat[3] * yhat[3]
+    n_act = dt_mod.detect_tick(
+        t, meas, valid, healthy, ch_type, ch_rep, sigma2, det_sig[1],
+        residual, residual_var, det_prm, dstate, wring, wcount, whead, pring, iring, icount,
+        ihead, dt, out,
+    )  # fmt: skip
+    if n_act == 0:
+        return n_ev
+    c = int(out[1])
+    st = ch_type[c]
+    # the detector bank of this type restarts
+    for k in range(ch_type.shape[0]):
+        if ch_type[k] == st:
+            wcount[k] = 0
+            dstate[k, dt_mod.D_HAS_PREV] = 0.0
+            dstate[k, dt_mod.D_HEAL_N] = 0.0
+            dstate[k, dt_mod.D_HEAL_SUM] = 0.0
+    icount[st - 7] = 0
+    obs[_DESC_FAILURE_LEVEL] = out[2] * _NAV_TYPE_OUT[st - 1]
+    obs[_DESC_FAILURE_LEVEL_SD] = out[3] * _NAV_TYPE_OUT[st - 1]
+    if out[0] == 1.0:
+        healthy[c] = False
+        n_ev = _emit_sensor(
+            n_ev, t, _EV_SINGULAR_DETECTION, 0, st, ch_rep[c], obs, ev_t, ev_code, ev_ints, ev_f
+        )
+        n_ev = _emit_sensor(
+            n_ev, t, _EV_FILTER_COLLAPSED, 0, st, ch_rep[c], obs, ev_t, ev_code, ev_ints, ev_f
+        )
+    else:
+        healthy[c] = True
+        n_ev = _emit_sensor(
+            n_ev, t, _EV_SENSOR_HEALED, 0, st, ch_rep[c], obs, ev_t, ev_code, ev_ints, ev_f
+        )
+        n_ev = _emit_sensor(
+            n_ev, t, _EV_FILTER_EXPANDED, 0, st, ch_rep[c], obs, ev_t, ev_code, ev_ints, ev_f
+        )
+    obs[_DESC_FAILURE_LEVEL] = np.nan
+    obs[_DESC_FAILURE_LEVEL_SD] = np.nan
+    return n_ev
+
+
+@njit(cache=True)
 def _navigator_history(
     truth_nav, xh, Pt, V, b, Pb, bias_type, u, yhat, residual, residual_var, ws, row, out
 ):
@@ -659,6 +744,8 @@ def _fly_kernel(
     nav_bias_of_meas: np.ndarray,
     nav_geo: np.ndarray,
     nav_hist: np.ndarray,
+    det_prm: np.ndarray,
+    det_sig: np.ndarray,
 ) -> tuple[int, int, int, float]:
     """Fly one run in place; returns (n_events, n_history, status, t_end)."""
     dt = sc[I_DT]
@@ -679,6 +766,8 @@ def _fly_kernel(
     M = np.zeros(3)
     wind = np.zeros(3)
     obs = np.zeros(N_DESCRIPTORS)
+    obs[_DESC_FAILURE_LEVEL] = np.nan
+    obs[_DESC_FAILURE_LEVEL_SD] = np.nan
     x_start = np.zeros(N_STATE)
     x_td = np.zeros(N_STATE)
     aux_td = np.zeros(N_AUX)
@@ -728,6 +817,21 @@ def _fly_kernel(
     truth_nav = np.zeros(NX_NAV)
     healthy = np.ones(n_ch, dtype=np.bool_)
     nav_valid = np.zeros(n_ch, dtype=np.bool_)
+    # the output detectors (finds.navigator.detect)
+    det_run = nav_prm[ns.N_DET_ON] > 0.5
+    n_ring = 2
+    for m in range(8):
+        n_ring = max(n_ring, int(det_prm[m, 0]) + 2)
+    dstate = np.zeros((n_ch, dt_mod.N_DSTATE))
+    wring = np.zeros((n_ch, n_ring))
+    pring = np.zeros((n_ch, n_ring))
+    wcount = np.zeros(n_ch, dtype=np.int64)
+    whead = np.zeros(n_ch, dtype=np.int64)
+    iring = np.zeros((8, n_ring, 2))
+    icount = np.zeros(8, dtype=np.int64)
+    ihead = np.zeros(8, dtype=np.int64)
+    det_out = np.zeros(4)
+    sigma2 = np.zeros(8)
     ch_type = np.zeros(n_ch, dtype=np.int64)
     ch_rep = np.zeros(n_ch, dtype=np.int64)
     for c in range(n_ch):
@@ -903,9 +1007,10 @@ def _fly_kernel(
             if nav_wanted:
                 nav_start = True
                 # I.D. 1-3: ICNTRL (1: filter without detectors), IIMUF, IRSDF
+                icntrl = 0 if det_run else 1
                 n_ev = _emit_sensor(
-                    n_ev, t, _EV_FILTER_ON, 1, int(nav_prm[ns.N_IMU]), 0, obs, ev_t, ev_code,
-                    ev_ints, ev_f,
+                    n_ev, t, _EV_FILTER_ON, icntrl, int(nav_prm[ns.N_IMU]), 0, obs, ev_t,
+                    ev_code, ev_ints, ev_f,
                 )  # fmt: skip
             if sc[I_NEWPATH] > 0.5:
                 n2, _, k2 = path.replan_from(
@@ -1215,6 +1320,12 @@ def _fly_kernel(
             if code >= 0:
                 nav_on = True
                 nav_start = False
+            if code == 0 and det_run:
+                n_ev = _detect(
+                    t, dt, meas, nav_valid, healthy, ch_type, ch_rep, nav_prm, det_prm, det_sig,
+                    yhat, residual, residual_var, sigma2, dstate, wring, wcount, whead, pring,
+                    iring, icount, ihead, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                )  # fmt: skip
             if code > 0:
                 n_ev = _emit(n_ev, t, _EV_DIVERGENT, code, obs, ev_t, ev_code, ev_ints, ev_f)
                 n_ev = _emit(n_ev, t, _EV_ABORT, 0, obs, ev_t, ev_code, ev_ints, ev_f)
@@ -1413,6 +1524,8 @@ def fly(cfg: FindsConfig) -> RunResult:
     hist = np.zeros((n_hist, N_TRUTH_CHANNELS))
     sens_hist = np.full((n_hist, 2 * suite.n_channels), np.nan)
     nav_prm, nav_bias_type, nav_bias_var, nav_bias_of_meas = ns.navigator_arrays(cfg)
+    det_prm, det_sig, det_on = ns.detector_arrays(cfg)
+    nav_prm[ns.N_DET_ON] = det_on
     mls_geo = mls.geometry(cfg.sensors.mls)
     # the filter's antennas and the radar altimeter at the main gear (as the sensor reads)
     nav_geo = np.concatenate(
@@ -1458,6 +1571,8 @@ def fly(cfg: FindsConfig) -> RunResult:
         nav_bias_of_meas,
         nav_geo,
         nav_hist,
+        det_prm,
+        det_sig,
     ]
     startup_s = _warm_up(args)
     t0 = time.perf_counter()

@@ -96,6 +96,8 @@ DESCRIPTORS: tuple[str, ...] = (
     "mls_azimuth_deg",  # true MLS geometry at the event (format B)
     "mls_elevation_deg",
     "mls_range_m",
+    "failure_level",  # detection, healing: the estimated failure level (the sensor's unit)
+    "failure_level_sd",  # its standard deviation (the information's inverse square root)
 )
 DESC = {name: i for i, name in enumerate(DESCRIPTORS)}
 N_DESCRIPTORS = len(DESCRIPTORS)

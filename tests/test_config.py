@@ -157,10 +157,18 @@ FIG7 = FindsConfig(
     route=SAMPLE_ROUTE,
     sensors=FIG7_SENSORS,
     failures=FIG7_FAILURES,
-    # FILTIN: IIMUF=1, INOBPS=1..6
+    # FILTIN: IIMUF=1, INOBPS=1..6, and the detector priors and healer thresholds of
+    # Fig. 8 Tables IV-V
     navigator=replace(
         NavigatorConfig(),
         use_imu_attitude=True,
+        failure_prior=(4.6e-9,) * 5 + (4.6e-10,) + (3.5e-9,) * 3 + (3.15e-8,)
+        + (2.25e-8,) * 2 + (2.25e-9, 3.5e-10),
+        dual_failure_prior=(1.225e-14,) * 3,
+        bias_threshold=(0.2,) * 3 + (1.2e-3,) * 3 + (0.06, 0.06, 12.0, 1.2) + (0.2,) * 3
+        + (0.61,),
+        failure_threshold=(0.5,) * 3 + (1.2e-2,) * 3 + (0.15, 0.15, 20.0, 2.5) + (0.5,) * 3
+        + (1.5,),
         bias_states=(
             "accel_x",
             "accel_y",

@@ -41,8 +41,8 @@ SENSOR_INP = {
     + ("BOUNEL", "BOUNRN", "AC", "CA"),
     "FPMLS": ("FINML", "FIBML", "FRML", "TFML"),
 }
-# Users' guide §3.4: the FILTIN variables of the no-fail filter (the detector ones come with
-# the detection issue, IRSDF/IRSDFY with the RSDIMU issue).
+# Users' guide §3.4: the FILTIN variables of the no-fail filter and the detectors (PBFIC has
+# no counterpart; IRSDF/IRSDFY come with the RSDIMU issue).
 FILTRT_INP = {
     "FILTIN": (
         "IIMUF",
@@ -55,6 +55,14 @@ FILTRT_INP = {
         "VELBND",
         "ANGBND",
         "HRADAR",
+        "ICNTRL",
+        "WINDOW",
+        "KMXEWH",
+        "KMXHLR",
+        "PRIORI",
+        "PRIORJ",
+        "BTHRSH",
+        "FTHRSH",
     ),  # fmt: skip
 }
 VARIABLES = [

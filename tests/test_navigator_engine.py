@@ -26,8 +26,8 @@ def test_filter_turns_on_with_the_mls(nav_run):
     i_nav = codes.index(Event.FILTER_DETECTOR_TURN_ON)
     assert i_nav == i_mls + 1
     assert nav_run.event_t_s[i_nav] == nav_run.event_t_s[i_mls]
-    # I.D. 1-3: ICNTRL = 1 (no detectors yet), IIMUF (Fig. 7: 1, attitude used), IRSDF = 0
-    assert list(nav_run.event_ints[i_nav]) == [1, 1, 0]
+    # I.D. 1-3: ICNTRL = 0 (detectors on), IIMUF (Fig. 7: 1, attitude used), IRSDF = 0
+    assert list(nav_run.event_ints[i_nav]) == [0, 1, 0]
 
 
 def test_history_before_turn_on_is_empty_and_after_is_filled(nav_run):

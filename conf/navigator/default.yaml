@@ -13,3 +13,18 @@ position_bound_m: 200.0        # POSBND
 velocity_bound_mps: 30.0       # VELBND
 angle_bound_deg: 10.0          # ANGBND
 radar_height_m: 30.48          # HRADAR
+# failure detection, isolation and healing (docs/detection.md)
+detectors: true                # ICNTRL=0: detectors run with the filter (false: ICNTRL=1)
+window_s: 1.0                  # WINDOW: decision window (s)
+estimation_windows: [3, 3, 3, 3, 3, 3, 1, 1, 1, 1, 1, 1, 1, 1]   # KMXEWH (WINDOWs)
+healing_windows: 3             # KMXHLR (WINDOWs)
+# PRIORI = 1e-5/22 per sensor type, PRIORJ = (1e-5/22)^2
+failure_prior: [4.5454545454545457e-07, 4.5454545454545457e-07, 4.5454545454545457e-07,
+  4.5454545454545457e-07, 4.5454545454545457e-07, 4.5454545454545457e-07,
+  4.5454545454545457e-07, 4.5454545454545457e-07, 4.5454545454545457e-07,
+  4.5454545454545457e-07, 4.5454545454545457e-07, 4.5454545454545457e-07,
+  4.5454545454545457e-07, 4.5454545454545457e-07]
+dual_failure_prior: [2.066115702479339e-13, 2.066115702479339e-13, 2.066115702479339e-13]
+bias_threshold: [0.3, 0.3, 0.3, 8.34e-5, 8.34e-5, 8.34e-5, 0.09, 0.09, 9.0, 1.7, 0.3, 0.3,
+  0.3, 0.6]                    # BTHRSH (Table 1 units)
+failure_threshold: [0.5, 0.5, 0.5, 0.1, 0.1, 0.1, 0.1, 0.1, 30.0, 3.0, 0.5, 0.5, 0.5, 1.0]  # FTHRSH

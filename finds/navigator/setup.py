@@ -49,7 +49,8 @@ N_P0 = 34  # 11 initial standard deviations
 N_GM_A = 45  # 3 MLS noise-state transition factors a = exp(-dt/τ) (0: white MLS noise)
 N_GM_VAR = 48  # 3 MLS noise variances of one replica (σ²)
 N_IAS_REL = 51  # SDMNAS as a fraction: the IAS σ is this times the predicted airspeed
-N_NAV_PRM = 52
+N_DET_ON = 52  # 1: the failure detectors run (ICNTRL = 0)
+N_NAV_PRM = 53
 MLS_WHITE_FLOOR = 1e-4  # white measurement variance of correlated MLS, in units of σ²
 
 # Table 1 sensor type of each filter measurement (az, el, rng, IAS, φ, θ, ψ, RA)
@@ -186,3 +187,32 @@ def navigator_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, np.ndarr
         if 7 <= t <= 14:
             bias_of_meas[t - 7] = j
     return p, bias_type, bias_var.reshape(-1), bias_of_meas
+
+
+def detector_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, float]:
+    """(per output type rows of (window ticks, λ threshold, BTHRSH, FTHRSH, healing ticks)
+    in SI; per output type one replica's noise variance (row 0; the airspeed's relative to
+    the speed when its noise is multiplicative, flagged negative) and Gauss-Markov factor
+    (row 1, 0 for white noise); 1 if the detectors run).
+
+    The threshold is the Bayes decision against "no failure" with prior P = PRIORI:
+    λ/2 > ln((1 − P)/P)."""
+    nav, s, dt = cfg.navigator, cfg.sensors, cfg.program.dt_s
+    det = np.zeros((8, 5))
+    for m in range(8):
+        t = 7 + m
+        p = nav.failure_prior[t - 1]
+        det[m, 0] = max(1, round(nav.estimation_windows[t - 1] * nav.window_s / dt))
+        det[m, 1] = 2.0 * math.log((1.0 - p) / p)
+        det[m, 2] = nav.bias_threshold[t - 1] * TYPE_TO_SI[t - 1]
+        det[m, 3] = nav.failure_threshold[t - 1] * TYPE_TO_SI[t - 1]
+        det[m, 4] = max(1, round(nav.healing_windows * nav.window_s / dt))
+    sig = np.zeros((2, 8))  # row 0: variance, row 1: Gauss-Markov factor a
+    sig[0, 0:3] = (np.asarray(s.mls.noise_sd[:3]) * np.array([DEG, DEG, 1.0])) ** 2
+    sig[0, 3] = -((s.airspeed.noise_sd_percent[0] / 100.0) ** 2)
+    sig[0, 4:7] = (np.asarray(s.attitude_gyro.noise_sd_deg[:3]) * DEG) ** 2
+    sig[0, 7] = s.radar_altimeter.noise_sd_m[0] ** 2
+    if not s.mls.white_noise:
+        sig[1, 0:3] = math.exp(-(s.mls.sample_time_s or dt) / s.mls.noise_correlation_time_s)
+    on = 1.0 if (cfg.program.navigator and nav.detectors) else 0.0
+    return det, sig, on

@@ -1,0 +1,137 @@
+"""Failure detection, isolation and healing of replicated output sensors
+(finds.navigator.detect): the GLR scan against a brute-force computation, the users' guide
+sample's elevation failure, nominal flights without false alarms, triple-set isolation,
+healing of a repaired failure, and ICNTRL=1."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from finds.config import compose
+from finds.engine import fly
+from finds.events import DESC, Event
+from finds.navigator import detect
+
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=true",
+    "program.guidance_source=estimate",
+    "program.history=false",
+]
+
+
+def _detections(r):
+    return [
+        (float(t), int(i[1]), int(i[2]), float(f[DESC["failure_level"]]))
+        for t, c, i, f in zip(r.event_t_s, r.event_code, r.event_ints, r.event_floats, strict=True)
+        if c in (Event.SINGULAR_DETECTION, Event.MULTIPLE_DETECTION)
+    ]
+
+
+def _codes(r, code):
+    return [float(t) for t, c in zip(r.event_t_s, r.event_code, strict=True) if c == code]
+
+
+@pytest.mark.parametrize("a", [0.0, 0.9])
+def test_glr_scan_matches_brute_force(a):
+    """max over θ of (Σ g w)²/(q Σ g²), g = 1 at θ and 1 − a after, by direct summation."""
+    rng = np.random.default_rng(7)
+    L, q, n_window = 30, 0.4, 20
+    ring = np.zeros(L)
+    count, head = np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64)
+    samples = rng.normal(0.0, np.sqrt(q), 25)
+    samples[-6:] += 3.0  # a step six samples ago
+    r2 = ring.reshape(1, L)
+    for w in samples:
+        detect._ring_push(r2, count, head, 0, w)
+    lam, nu, sd, age = detect._glr_scan(r2[0], int(count[0]), int(head[0]), n_window, a, q)
+    recent = samples[::-1][:n_window]  # newest first
+    best = (0.0, 0.0, 0)
+    for th in range(n_window):
+        g = np.r_[1.0, np.full(th, 1.0 - a)]  # oldest (θ) … newest
+        w = recent[: th + 1][::-1]
+        num, den = g @ w, g @ g
+        if num**2 / (q * den) > best[0]:
+            best = (num**2 / (q * den), num / den, th)
+    assert lam == pytest.approx(best[0], rel=1e-12)
+    assert nu == pytest.approx(best[1], rel=1e-12)
+    assert age == best[2]
+    assert sd == pytest.approx(np.sqrt(q / (1.0 + (1.0 - a) ** 2 * age)), rel=1e-12)
+
+
+@pytest.fixture(scope="module")
+def sample():
+    return fly(compose(SAMPLE))
+
+
+def test_sample_elevation_2_is_detected_and_isolated_within_one_second(sample):
+    onset = _codes(sample, Event.FAILURE_ONSET)
+    assert len(onset) == 1
+    dets = _detections(sample)
+    # exactly one detection: MLS elevation (type 8), replica 2, ≤ 1.0 s after the onset
+    assert len(dets) == 1, dets
+    t, sensor_type, replica, level = dets[0]
+    assert (sensor_type, replica) == (8, 2)
+    assert 0.0 <= t - onset[0] <= 1.0
+    # the estimated failure level (deg) against the injected 10σ = 0.30 deg
+    assert level == pytest.approx(0.30, abs=0.1)
+    # the replica leaves the filter (event 18 at the detection); the aircraft lands
+    assert _codes(sample, Event.FILTER_COLLAPSED) == [t]
+    assert sample.status == "landed"
+    i = [int(c) for c in sample.event_code].index(Event.FILTER_DETECTOR_TURN_ON)
+    assert int(sample.event_ints[i, 0]) == 0  # ICNTRL = 0: detectors on
+
+
+def test_no_false_alarm_in_nominal_flights():
+    """20 nominal flights (README: 0 in 200, and 0 in 200 with thunderstorm gusts)."""
+    base = compose([*SAMPLE, "failures=none"])
+    for seed in range(1, 21):
+        r = fly(replace(base, program=replace(base.program, seed=seed)))
+        assert _detections(r) == [], seed
+        assert r.status == "landed"
+
+
+def test_triple_set_isolates_by_parity():
+    r = fly(
+        compose(
+            [
+                *SAMPLE,
+                "failures=none",
+                "sensors.airspeed.replicas=3",
+                "+failures.schedule=[{sensor: airspeed, replica: 3, mode: bias, onset_s: 120,"
+                " onset_jitter_s: 0}]",
+            ]
+        )
+    )
+    dets = _detections(r)
+    assert [(d[1], d[2]) for d in dets] == [(10, 3)], dets
+    assert 0.0 <= dets[0][0] - 120.0 <= 1.0
+
+
+def _repaired(end_s):
+    sched = "{sensor: mls_azimuth, replica: 1, mode: bias, onset_s: 100, onset_jitter_s: 0"
+    sched += f", end_s: {end_s}}}" if end_s is not None else "}"
+    return compose([*SAMPLE, "failures=none", f"+failures.schedule=[{sched}]"])
+
+
+def test_a_repaired_failure_heals_and_a_permanent_one_does_not():
+    healed = fly(_repaired(120.0))
+    dets = _detections(healed)
+    assert [(d[1], d[2]) for d in dets] == [(7, 1)]
+    heal = _codes(healed, Event.SENSOR_HEALED)
+    assert len(heal) == 1
+    # within two healing windows (KMXHLR × WINDOW = 3 s) of the repair
+    assert 120.0 <= heal[0] <= 126.0 + 1e-9
+    assert _codes(healed, Event.FILTER_EXPANDED) == heal
+    permanent = fly(_repaired(None))
+    assert _codes(permanent, Event.SENSOR_HEALED) == []
+
+
+def test_icntrl_1_runs_the_filter_without_detectors(sample):
+    r = fly(compose([*SAMPLE, "navigator.detectors=false"]))
+    assert _detections(r) == []
+    i = [int(c) for c in r.event_code].index(Event.FILTER_DETECTOR_TURN_ON)
+    assert int(r.event_ints[i, 0]) == 1

@@ -162,12 +162,18 @@ FIG7 = FindsConfig(
     navigator=replace(
         NavigatorConfig(),
         use_imu_attitude=True,
-        failure_prior=(4.6e-9,) * 5 + (4.6e-10,) + (3.5e-9,) * 3 + (3.15e-8,)
-        + (2.25e-8,) * 2 + (2.25e-9, 3.5e-10),
+        failure_prior=(4.6e-9,) * 5
+        + (4.6e-10,)
+        + (3.5e-9,) * 3
+        + (3.15e-8,)
+        + (2.25e-8,) * 2
+        + (2.25e-9, 3.5e-10),
         dual_failure_prior=(1.225e-14,) * 3,
-        bias_threshold=(0.2,) * 3 + (1.2e-3,) * 3 + (0.06, 0.06, 12.0, 1.2) + (0.2,) * 3
-        + (0.61,),
-        failure_threshold=(0.5,) * 3 + (1.2e-2,) * 3 + (0.15, 0.15, 20.0, 2.5) + (0.5,) * 3
+        bias_threshold=(0.2,) * 3 + (1.2e-3,) * 3 + (0.06, 0.06, 12.0, 1.2) + (0.2,) * 3 + (0.61,),
+        failure_threshold=(0.5,) * 3
+        + (1.2e-2,) * 3
+        + (0.15, 0.15, 20.0, 2.5)
+        + (0.5,) * 3
         + (1.5,),
         bias_states=(
             "accel_x",

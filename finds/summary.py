@@ -1,7 +1,9 @@
 """The human summary of one run, printed by ``finds run``.
 
 It gathers what FINDS 3.0 spread over its summary, time line and output files: the sensor
-model parameters (Fig. 8, Table I, when sensors are simulated), the time line (Fig. 9),
+model parameters (Fig. 8, Table I, when sensors are simulated), the no-fail filter's
+initial conditions, noise and initial bias levels (Fig. 8, Tables II-III, when the
+navigator runs), the time line (Fig. 9),
 the touchdown "ENDPOINT DISPERSION DATA" (Fig. 10), and, by the PRNTPL
 flags, the configuration echo (OUTPS), a time-history printout (IPRNT, IHEAD), the CPU
 summary (CPUCHK) and debug descriptors (KPRINT). Units are the users' guide's: ft, kt, deg.
@@ -44,6 +46,15 @@ def format_summary(
         lines += ["", "configuration", *config_echo(cfg)]
     if result.sensors.params:
         lines += ["", *sensor_table(result)]
+    if result.navigator is not None:
+        # imported here: the navigator's modules load numba, which a summary of a truth-only
+        # run does not need
+        from finds.navigator.tables import initial_conditions, noise_levels_table
+
+        table_ii = initial_conditions_lines(initial_conditions(cfg, result))
+        table_iii = noise_levels_lines(noise_levels_table(cfg, result), cfg.aircraft.airspeed_kt)
+        lines += ["", "no-fail filter initial conditions (Fig. 8 Table II)", *table_ii]
+        lines += ["", "no-fail filter noise and initial bias levels (Fig. 8 Table III)", *table_iii]
     lines += ["", "time line", *time_line(result, debug=program.debug_print > 0)]
     lines += ["", "endpoint dispersion", *endpoint_dispersion(result)]
     if program.print_every > 0:
@@ -293,4 +304,63 @@ def sensor_table(result: RunResult) -> list[str]:
             " percent (%)."
         )
     lines.append("  Scale factors are in percent (%).")
+    return lines
+
+
+_NAV_SECTIONS = {
+    "state": "States:",
+    "bias": "Ave. Biases:",
+    "process_noise": "Process Noise:",
+    "measurement_noise": "Measurement Noises:",
+}
+
+
+def _nav_unit(unit: str) -> str:
+    return _TABLE_UNITS.get(unit, unit)
+
+
+def initial_conditions_lines(rows: list[dict]) -> list[str]:
+    """Users' guide Fig. 8 Table II from the ``navigator_params`` rows of table "II": per
+    state and bias state, the initial estimation error (true − estimated) and σ."""
+    lines = [f"  {'Variable':<16}  {'Est. Error':>11}  {'Uncertainty (S.D.)':>18}  Units"]
+    section = None
+    for r in rows:
+        if r["section"] != section:
+            section = r["section"]
+            lines.append(f"  {_NAV_SECTIONS[section]}")
+        lines.append(
+            f"    {r['label']:<14}  {_e(r['initial_error']):>11}  {_e(r['initial_sd']):>18}"
+            f"  {_nav_unit(r['unit'])}"
+        )
+    return lines
+
+
+def noise_levels_lines(rows: list[dict], airspeed_kt: float) -> list[str]:
+    """Users' guide Fig. 8 Table III from the ``navigator_params`` rows of table "III": per
+    process and measurement noise, the σ of one replica, the average actual bias of the
+    replicas used and their number; a note where Fig. 8 footnoted what the σ means (the
+    multiplicative IAS noise, shown at ``airspeed_kt``; time-correlated MLS noise)."""
+    lines = [
+        f"  {'Variable':<16}  {'Noise S.D. Per Repl.':>20}  {'Ave. Bias':>11}"
+        f"  {'Replications Used':>17}  {'Units':<11}  Note"
+    ]
+    section = None
+    for r in rows:
+        if r["section"] != section:
+            section = r["section"]
+            lines.append(f"  {_NAV_SECTIONS[section]}")
+        notes = []
+        if r["noise_sd_relative"] is not None:
+            notes.append(
+                f"{100.0 * r['noise_sd_relative']:.4E} % x predicted airspeed"
+                f" (shown at {airspeed_kt:g} kt)"
+            )
+        if r["noise_correlation_time_s"] is not None:
+            notes.append(f"time correlated, tau = {r['noise_correlation_time_s']:g} s")
+        used = "N/A" if r["replicas_used"] is None else str(r["replicas_used"])
+        text = (
+            f"    {r['label']:<14}  {_e(r['noise_sd']):>20}  {_e(r['average_bias']):>11}"
+            f"  {used:>17}  {_nav_unit(r['unit']):<11}  {'; '.join(notes)}"
+        )
+        lines.append(text.rstrip())
     return lines

@@ -200,6 +200,35 @@ SENSOR_PARAMS_SCHEMA = _schema(
     ],
 )
 
+# The users' guide summary Tables II-III (Fig. 8), the no-fail filter's start-up values:
+# ``summary_table`` "II" (a state's or bias state's initial error, true − estimated, and
+# initial σ) or "III" (a process or measurement noise's σ per replica, the average actual
+# bias and the replications used), in the guide's units (``unit``; "1" for misalignment
+# and scale-factor states). NULL where a column does not apply to the row; no rows when
+# the navigator did not run. finds.navigator.tables defines the rows.
+NAVIGATOR_PARAMS_SCHEMA = _schema(
+    "navigator_params",
+    [
+        pa.field("run_id", pa.string(), nullable=False),
+        pa.field("sweep_id", pa.string(), nullable=False),
+        pa.field("summary_table", pa.string(), nullable=False),
+        pa.field("section", pa.string(), nullable=False),
+        pa.field("row_index", pa.int16(), nullable=False),
+        pa.field("variable", pa.string(), nullable=False),
+        pa.field("label", pa.string(), nullable=False),
+        pa.field("sensor", pa.string()),
+        pa.field("bias_type", pa.int16()),
+        pa.field("unit", pa.string(), nullable=False),
+        pa.field("initial_error", pa.float64()),
+        pa.field("initial_sd", pa.float64()),
+        pa.field("noise_sd", pa.float64()),
+        pa.field("noise_sd_relative", pa.float64()),
+        pa.field("noise_correlation_time_s", pa.float64()),
+        pa.field("average_bias", pa.float64()),
+        pa.field("replicas_used", pa.int16()),
+    ],
+)
+
 SCHEMAS: dict[str, pa.Schema] = {
     "sweeps": SWEEPS_SCHEMA,
     "runs": RUNS_SCHEMA,
@@ -208,6 +237,7 @@ SCHEMAS: dict[str, pa.Schema] = {
     "channels": CHANNELS_SCHEMA,
     "failures": FAILURES_SCHEMA,
     "sensor_params": SENSOR_PARAMS_SCHEMA,
+    "navigator_params": NAVIGATOR_PARAMS_SCHEMA,
 }
 
 # SENSOR_TYPES (Table 1 index -> name) and FAILURE_TYPES (Table 5 footnote code -> mode)
@@ -415,6 +445,16 @@ def sensor_params_table(cfg: FindsConfig, result: RunResult, ids: RunIds) -> pa.
     return _sensor_rows_table(result.sensors.params, ids, SENSOR_PARAMS_SCHEMA)
 
 
+def navigator_params_table(cfg: FindsConfig, result: RunResult, ids: RunIds) -> pa.Table:
+    """One row per no-fail filter state and noise: initial errors, σs, noise levels and
+    biases (the users' guide summary Tables II-III); empty without the navigator."""
+    # here, not at the top: the navigator loads numba, which readers of the schemas never need
+    from finds.navigator.tables import navigator_param_rows
+
+    rows = tuple(navigator_param_rows(cfg, result))
+    return _sensor_rows_table(rows, ids, NAVIGATOR_PARAMS_SCHEMA)
+
+
 BUILDERS: dict[str, Callable[[FindsConfig, RunResult, RunIds], pa.Table]] = {
     "runs": runs_table,
     "events": events_table,
@@ -422,4 +462,5 @@ BUILDERS: dict[str, Callable[[FindsConfig, RunResult, RunIds], pa.Table]] = {
     "channels": lambda cfg, result, ids: channels_table(),
     "failures": failures_table,
     "sensor_params": sensor_params_table,
+    "navigator_params": navigator_params_table,
 }

@@ -52,6 +52,7 @@ WRITE_ORDER: tuple[str, ...] = (
     "history",
     "failures",
     "sensor_params",
+    "navigator_params",
     "runs",
 )
 SHARED_TABLES = frozenset({"channels"})

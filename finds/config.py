@@ -361,6 +361,9 @@ class NavigatorConfig:
     use_imu_attitude: bool = False  # IIMUF: update with the attitude gyros
     # ICNTRL = 0: the failure detectors run with the filter (1: the filter alone)
     detectors: bool = True
+    # the input (accelerometer, rate-gyro) detectors read the filter's innovations; they
+    # need a filter whose error model covers the triads' errors (docs/detection.md)
+    detect_inputs: bool = False
     window_s: float = 1.0  # WINDOW: decision window
     # KMXEWH: detector estimation windows in WINDOWs (Table 1 order: 6 inputs, 8 outputs)
     estimation_windows: tuple[int, ...] = (3,) * 6 + (1,) * 8
@@ -445,6 +448,7 @@ class StoreConfig:
         "channels",
         "failures",
         "sensor_params",
+        "navigator_params",
     )
 
 
@@ -682,7 +686,15 @@ def _hydra_message(exc: BaseException) -> str:
 GUIDANCE_SOURCES = ("truth", "estimate")
 GUST_KINDS = ("clear_air", "thunderstorm")
 PATH_METHODS = ("zero_cross_track", "tangent", "continued_track")
-STORE_TABLES = ("runs", "events", "history", "channels", "failures", "sensor_params")
+STORE_TABLES = (
+    "runs",
+    "events",
+    "history",
+    "channels",
+    "failures",
+    "sensor_params",
+    "navigator_params",
+)
 
 
 def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:

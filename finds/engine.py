@@ -390,10 +390,8 @@ def _guidance_view(xh, b, bias_type, u_meas, z, z_valid, prm, origin_h, radius_e
 @njit(cache=True)
 def _navigator_tick(
     start: bool,
-    t: float,
     dt: float,
     g0: float,
-    x_true: np.ndarray,
     truth_nav: np.ndarray,
     meas: np.ndarray,
     valid: np.ndarray,
@@ -404,7 +402,6 @@ def _navigator_tick(
     nav_prm: np.ndarray,
     bias_type: np.ndarray,
     bias_var: np.ndarray,
-    bias_of_meas: np.ndarray,
     geo: np.ndarray,
     xh: np.ndarray,
     Pt: np.ndarray,
@@ -418,22 +415,21 @@ def _navigator_tick(
     z_valid: np.ndarray,
     n_used: np.ndarray,
     r_var: np.ndarray,
-    residual: np.ndarray,
-    residual_var: np.ndarray,
     yhat: np.ndarray,
     gm_q: np.ndarray,
     ws: np.ndarray,
     wsV: np.ndarray,
-    wsb: np.ndarray,
     Cn: np.ndarray,
-    hrow: int,
-    nav_hist: np.ndarray,
+    input_comp: np.ndarray,
 ) -> int:
-    """One tick of the no-fail filter with this tick's measurements; returns the divergence
-    code (0 none, 1..4 as Table 5's event 20) or -1 when an input sample is missing."""
+    """The no-fail filter's prediction for this tick: gather the inputs and the averaged
+    measurements, propagate, predict the measurements and set their variances. Returns 0,
+    or -1 when an input sample is missing (:func:`_navigator_correct` then does not run)."""
     ok = nk.gather(meas, valid, healthy, ch_type, ch_rep, active_input, u_now, z, z_valid, n_used)
     if not ok:
         return -1
+    for i in range(6):  # an isolated input with no standby left, compensated as a bias
+        u_now[i] -= input_comp[i]
     # the MLS noise states' driving variance for an average of n_used replicas
     for i in range(3):
         a = nav_prm[ns.N_GM_A + i]
@@ -466,7 +462,17 @@ def _navigator_tick(
         )  # fmt: skip
     for i in range(6):
         u_prev[i] = u_now[i]
-    # measurement availability: attitude with IIMUF, the radar altimeter below HRADAR
+    nm.measure(xh, geo, yhat, Cn)
+    for i in range(3):
+        yhat[i] += xh[NX_NAV + i]
+    _measurement_setup(z_valid, z, n_used, yhat, nav_prm, r_var)
+    return 0
+
+
+@njit(cache=True)
+def _measurement_setup(z_valid, z, n_used, yhat, nav_prm, r_var):
+    """The measurements' variances for averages of ``n_used`` replicas, attitude only with
+    IIMUF, the radar altimeter only below HRADAR."""
     for i in range(8):
         if z_valid[i]:
             r_var[i] = nav_prm[ns.N_MEAS_VAR + i] / n_used[i]
@@ -476,16 +482,23 @@ def _navigator_tick(
         z_valid[6] = False
     if z_valid[7] and z[7] > nav_prm[ns.N_HRADAR]:
         z_valid[7] = False
-    nm.measure(xh, geo, yhat, Cn)
-    for i in range(3):
-        yhat[i] += xh[NX_NAV + i]
     # the airspeed's noise is multiplicative (SDMNAS): its σ follows the predicted speed
     ias_rel = nav_prm[ns.N_IAS_REL]
     if ias_rel > 0.0 and z_valid[3]:
         r_var[3] = (ias_rel * yhat[3]) ** 2 / n_used[3]
+
+
+@njit(cache=True)
+def _navigator_correct(
+    start, truth_nav, xh, Pt, V, b, Pb, bias_type, u_mid, u_now, z, z_valid, r_var, geo,
+    bias_of_meas, residual, residual_var, yhat, ws, wsb, Cn, gain_x, gain_b, nav_prm, hrow,
+    nav_hist,
+) -> int:  # fmt: skip
+    """The filter's update with this tick's averaged measurements, its history row, and the
+    divergence code (0 none, 1..4 as Table 5's event 20)."""
     nk.nf_update(
         xh, Pt, V, b, Pb, z, z_valid, r_var, geo, bias_of_meas, residual, residual_var, ws,
-        wsb, Cn,
+        wsb, Cn, gain_x, gain_b,
     )  # fmt: skip
     if hrow >= 0:
         _navigator_history(
@@ -498,64 +511,63 @@ def _navigator_tick(
 
 
 @njit(cache=True)
-def _detect(
-    t,
-    dt,
-    meas,
-    valid,
-    healthy,
-    ch_type,
-    ch_rep,
-    nav_prm,
-    det_prm,
-    det_sig,
-    yhat,
-    residual,
-    residual_var,
-    sigma2,
-    dstate,
-    wring,
-    wcount,
-    whead,
-    pring,
-    iring,
-    icount,
-    ihead,
-    out,
-    n_ev,
-    obs,
-    ev_t,
-    ev_code,
-    ev_ints,
-    ev_f,
-):
-    """The output detectors after the filter's update; isolation removes a replica from the
-    filter's average (events 15, 18), healing readmits it (events 17, 19)."""
-    for m in range(8):
-        sigma2[m] = det_sig[0, m]
-    if det_sig[0, 3] < 0.0:  # multiplicative airspeed noise: σ = SDMNAS × predicted speed
-        sigma2[3] = -det_sig[0, 3] * yhat[3] * yhat[3]
-    n_act = dt_mod.detect_tick(
-        t, meas, valid, healthy, ch_type, ch_rep, sigma2, det_sig[1],
-        residual, residual_var, det_prm, dstate, wring, wcount, whead, pring, iring, icount,
-        ihead, dt, out,
-    )  # fmt: skip
-    if n_act == 0:
-        return n_ev
+def _apply_detection(
+    t, out, healthy, valid, ch_type, ch_rep, active_input, input_comp, xh, bh, Pb, V,
+    bias_type, bias_var, u_now, dstate, wcount, icount, sig_dx, sig_db, sig_age, n_ev, obs,
+    ev_t, ev_code, ev_ints, ev_f,
+):  # fmt: skip
+    """Act on a detector decision ``out``: isolation removes an output replica from the
+    filter's average or replaces an active input (a healthy standby, else its bias is
+    compensated), corrects the estimate by the failure's signature when it has one, and
+    restarts the type's detectors (events 15, 18); healing readmits (events 17, 19)."""
     c = int(out[1])
     st = ch_type[c]
-    # the detector bank of this type restarts
+    h = st - 1
+    nu = out[2]
     for k in range(ch_type.shape[0]):
         if ch_type[k] == st:
             wcount[k] = 0
             dstate[k, dt_mod.D_HAS_PREV] = 0.0
             dstate[k, dt_mod.D_HEAL_N] = 0.0
             dstate[k, dt_mod.D_HEAL_SUM] = 0.0
-    icount[st - 7] = 0
-    obs[_DESC_FAILURE_LEVEL] = out[2] * _NAV_TYPE_OUT[st - 1]
-    obs[_DESC_FAILURE_LEVEL_SD] = out[3] * _NAV_TYPE_OUT[st - 1]
+    icount[h] = 0
+    obs[_DESC_FAILURE_LEVEL] = nu * _NAV_TYPE_OUT[h]
+    obs[_DESC_FAILURE_LEVEL_SD] = out[3] * _NAV_TYPE_OUT[h]
     if out[0] == 1.0:
         healthy[c] = False
+        sl = int(out[4])
+        if sl >= 0:
+            # the estimate less the failure's effect so far
+            for i in range(xh.shape[0]):
+                xh[i] -= nu * sig_dx[h, sl, i]
+            for j in range(bh.shape[0]):
+                bh[j] -= nu * sig_db[h, sl, j]
+        if st <= 6 and ch_rep[c] == active_input[h]:
+            standby = -1
+            for k in range(ch_type.shape[0]):
+                if ch_type[k] == st and healthy[k] and valid[k]:
+                    standby = ch_rep[k]
+                    break
+            if standby > 0:
+                active_input[h] = standby
+                # the bias states of the old replica's triad (its bias, misalignment and
+                # scale factor) restart from their priors for the new one
+                for j in range(bh.shape[0]):
+                    tj = bias_type[j]
+                    ia, _ = nk.input_coupling(tj, u_now)
+                    if ia == h:
+                        bh[j] = 0.0
+                        for k in range(bh.shape[0]):
+                            Pb[j, k] = 0.0
+                            Pb[k, j] = 0.0
+                        Pb[j, j] = bias_var[j]
+                        for i in range(V.shape[0]):
+                            V[i, j] = 0.0
+            else:
+                healthy[c] = True  # the only one left: compensated as a bias
+                input_comp[h] += nu
+        for sl2 in range(sig_age.shape[1]):
+            sig_age[h, sl2] = -1
         n_ev = _emit_sensor(
             n_ev, t, _EV_SINGULAR_DETECTION, 0, st, ch_rep[c], obs, ev_t, ev_code, ev_ints, ev_f
         )
@@ -573,6 +585,97 @@ def _detect(
     obs[_DESC_FAILURE_LEVEL] = np.nan
     obs[_DESC_FAILURE_LEVEL_SD] = np.nan
     return n_ev
+
+
+@njit(cache=True)
+def _detector_sigma2(det_sig, yhat, sigma2):
+    for m in range(14):
+        sigma2[m] = det_sig[0, m]
+    if det_sig[0, 9] < 0.0:  # multiplicative airspeed noise: σ = SDMNAS × predicted speed
+        sigma2[9] = -det_sig[0, 9] * yhat[3] * yhat[3]
+
+
+@njit(cache=True)
+def _screen(
+    phase, t, dt, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, input_comp,
+    nav_prm, det_prm, det_sig, z, z_valid, n_used, u_now, u_prev, yhat, bh, bias_of_meas,
+    residual_var, r_pre, v_pre, r_var, xh, Pb, V, bias_type, bias_var, sigma2, dstate, wring,
+    wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
+    window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+):  # fmt: skip
+    """The parity detectors and healers ahead of the filter: phase 0 the inputs' gross
+    failures before the propagation, phase 1 the outputs before the update. A replica
+    isolated (or healed) here leaves (or rejoins) this tick's inputs and averages. The parity reads
+    the sensors' own validity ``det_valid`` (an output at its stop limit, which the filter
+    skips, is a failure to detect), the averages the filter's ``valid``."""
+    for i in range(8):
+        r_pre[i] = np.nan
+        v_pre[i] = np.nan
+        if z_valid[i] and math.isfinite(residual_var[i]):
+            r = z[i] - yhat[i]
+            if i in (0, 1, 4, 5, 6):
+                r = nk.wrap(r)
+            if bias_of_meas[i] >= 0:
+                r -= bh[bias_of_meas[i]]
+            r_pre[i] = r
+            v_pre[i] = residual_var[i]  # last tick's innovation variance
+    _detector_sigma2(det_sig, yhat, sigma2)
+    n_act = dt_mod.detect_tick(
+        t, meas, det_valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], r_pre,
+        v_pre, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead, sig_acc,
+        sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, phase, det_sig[2], det_sig[3],
+        u_avg, u_ema, dt, out,
+    )  # fmt: skip
+    if n_act == 0:
+        return n_ev
+    n_ev = _apply_detection(
+        t, out, healthy, valid, ch_type, ch_rep, active_input, input_comp, xh, bh, Pb, V,
+        bias_type, bias_var, u_now, dstate, wcount, icount, sig_dx, sig_db, sig_age, n_ev, obs,
+        ev_t, ev_code, ev_ints, ev_f,
+    )  # fmt: skip
+    # this tick's averages without (or with) the replica
+    nk.gather(meas, valid, healthy, ch_type, ch_rep, active_input, u_now, z, z_valid, n_used)
+    for i in range(6):
+        u_now[i] -= input_comp[i]
+        u_prev[i] = u_now[i]  # the next tick's trapezoid starts from the new active replica
+    _measurement_setup(z_valid, z, n_used, yhat, nav_prm, r_var)
+    return n_ev
+
+
+@njit(cache=True)
+def _detect(
+    t, dt, first, meas, valid, healthy, ch_type, ch_rep, active_input, input_comp, nav_prm, det_prm,
+    det_sig, yhat, residual, residual_var, n_used, bias_of_meas, xh, bh, Pb, V, bias_type, bias_var,
+    u_now, ws, wsV, gain_x, gain_b, sigma2, dstate, wring, wcount, whead, pring, iring, icount,
+    ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, u_avg, u_ema, window_ticks, out, n_ev, obs,
+    ev_t, ev_code, ev_ints, ev_f,
+):  # fmt: skip
+    """The signature detectors after the filter's update: the failure signatures' step,
+    then the decision on the inputs and on single output replicas."""
+    if sig_tick[0] % window_ticks == 0:
+        dt_mod.signature_restart(
+            (sig_tick[0] // window_ticks) % sig_dx.shape[1], sig_dx, sig_db, sig_acc, sig_age
+        )
+    sig_tick[0] += 1
+    if not first:
+        dt_mod.signature_step(
+            ws[1], wsV[0], ws[4][:, :6], ws[6][:8], gain_x, gain_b, bias_of_meas, residual,
+            residual_var, n_used, dt, sig_dx, sig_db, sig_acc, sig_age, ws[8][1],
+        )  # fmt: skip
+    _detector_sigma2(det_sig, yhat, sigma2)
+    n_act = dt_mod.detect_tick(
+        t, meas, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], residual,
+        residual_var, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
+        sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, 2, det_sig[2],
+        det_sig[3], u_avg, u_ema, dt, out,
+    )  # fmt: skip
+    if n_act == 0:
+        return n_ev
+    return _apply_detection(
+        t, out, healthy, valid, ch_type, ch_rep, active_input, input_comp, xh, bh, Pb, V,
+        bias_type, bias_var, u_now, dstate, wcount, icount, sig_dx, sig_db, sig_age, n_ev, obs,
+        ev_t, ev_code, ev_ints, ev_f,
+    )  # fmt: skip
 
 
 @njit(cache=True)
@@ -819,19 +922,35 @@ def _fly_kernel(
     nav_valid = np.zeros(n_ch, dtype=np.bool_)
     # the output detectors (finds.navigator.detect)
     det_run = nav_prm[ns.N_DET_ON] > 0.5
+    window_ticks = max(1, int(round(nav_prm[ns.N_WINDOW] / dt)))
     n_ring = 2
-    for m in range(8):
+    for m in range(14):
         n_ring = max(n_ring, int(det_prm[m, 0]) + 2)
+    n_slots = 1
+    for m in range(14):
+        n_slots = max(n_slots, int(det_prm[m, 0]) // max(window_ticks, 1) + 1)
+    sig_dx = np.zeros((14, n_slots, NF_NAV))
+    sig_db = np.zeros((14, n_slots, nb))
+    sig_acc = np.zeros((14, n_slots, 2))
+    sig_age = -np.ones((14, n_slots), dtype=np.int64)
+    sig_tick = np.zeros(1, dtype=np.int64)
+    gain_x = np.zeros((8, NF_NAV))
+    gain_b = np.zeros((8, nb))
+    input_comp = np.zeros(6)
     dstate = np.zeros((n_ch, dt_mod.N_DSTATE))
     wring = np.zeros((n_ch, n_ring))
     pring = np.zeros((n_ch, n_ring))
     wcount = np.zeros(n_ch, dtype=np.int64)
     whead = np.zeros(n_ch, dtype=np.int64)
-    iring = np.zeros((8, n_ring, 2))
-    icount = np.zeros(8, dtype=np.int64)
-    ihead = np.zeros(8, dtype=np.int64)
-    det_out = np.zeros(4)
-    sigma2 = np.zeros(8)
+    iring = np.zeros((14, n_ring, 2))
+    icount = np.zeros(14, dtype=np.int64)
+    ihead = np.zeros(14, dtype=np.int64)
+    det_out = np.zeros(5)
+    r_pre = np.zeros(8)
+    v_pre = np.zeros(8)
+    u_avg = np.zeros(6)
+    u_ema = np.zeros(12)  # running means of the inputs, then "initialised" flags
+    sigma2 = np.zeros(14)
     ch_type = np.zeros(n_ch, dtype=np.int64)
     ch_rep = np.zeros(n_ch, dtype=np.int64)
     for c in range(n_ch):
@@ -1310,21 +1429,51 @@ def _fly_kernel(
                 limited = ch_type[c] >= 7 and ch_i[c, sk.CI_LIMITER] == 1
                 if limited and (meas[c] <= ch_f[c, sk.CF_LO] or meas[c] >= ch_f[c, sk.CF_HI]):
                     nav_valid[c] = False
+            first_nav = nav_start
+            if det_run and not on_ground and nav_on:
+                # the inputs' gross failures, before they enter the propagation
+                n_ev = _screen(
+                    0, t, dt, meas, valid, nav_valid, healthy, ch_type, ch_rep, active_input,
+                    input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used, u_now, u_prev,
+                    yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, r_var, xh, Pb, Vn,
+                    nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
+                    iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
+                    window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                )  # fmt: skip
             code = _navigator_tick(
-                nav_start, t, dt, g0, x_start, truth_nav, meas, nav_valid, healthy, ch_type,
-                ch_rep, active_input, nav_prm, nav_bias_type, nav_bias_var, nav_bias_of_meas,
-                nav_geo, xh, Pt, Vn, bh, Pb, u_prev, u_now, u_mid, z_nav, z_valid, n_used,
-                r_var, residual, residual_var, yhat, gm_q, nav_ws, nav_wsV, nav_wsb, Cn, hrow,
-                nav_hist,
+                nav_start, dt, g0, truth_nav, meas, nav_valid, healthy, ch_type, ch_rep,
+                active_input, nav_prm, nav_bias_type, nav_bias_var, nav_geo, xh, Pt, Vn, bh, Pb,
+                u_prev, u_now, u_mid, z_nav, z_valid, n_used, r_var, yhat, gm_q, nav_ws,
+                nav_wsV, Cn, input_comp,
             )  # fmt: skip
+            # the detectors watch the approach and landing: they stop at touchdown
+            detecting = det_run and not on_ground
+            if code == 0:
+                if detecting and not first_nav:
+                    n_ev = _screen(
+                        1, t, dt, meas, valid, nav_valid, healthy, ch_type, ch_rep, active_input,
+                        input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used, u_now,
+                        u_prev, yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, r_var, xh,
+                        Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead,
+                        pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
+                        window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                    )  # fmt: skip
+                code = _navigator_correct(
+                    first_nav, truth_nav, xh, Pt, Vn, bh, Pb, nav_bias_type, u_mid, u_now,
+                    z_nav, z_valid, r_var, nav_geo, nav_bias_of_meas, residual, residual_var,
+                    yhat, nav_ws, nav_wsb, Cn, gain_x, gain_b, nav_prm, hrow, nav_hist,
+                )  # fmt: skip
             if code >= 0:
                 nav_on = True
                 nav_start = False
-            if code == 0 and det_run:
+            if code == 0 and detecting:
                 n_ev = _detect(
-                    t, dt, meas, nav_valid, healthy, ch_type, ch_rep, nav_prm, det_prm, det_sig,
-                    yhat, residual, residual_var, sigma2, dstate, wring, wcount, whead, pring,
-                    iring, icount, ihead, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                    t, dt, first_nav, meas, nav_valid, healthy, ch_type, ch_rep, active_input,
+                    input_comp, nav_prm, det_prm, det_sig, yhat, residual, residual_var, n_used,
+                    nav_bias_of_meas, xh, bh, Pb, Vn, nav_bias_type, nav_bias_var, u_now, nav_ws,
+                    nav_wsV, gain_x, gain_b, sigma2, dstate, wring, wcount, whead, pring, iring,
+                    icount, ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, u_avg, u_ema,
+                    window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
                 )  # fmt: skip
             if code > 0:
                 n_ev = _emit(n_ev, t, _EV_DIVERGENT, code, obs, ev_t, ev_code, ev_ints, ev_f)

@@ -152,6 +152,7 @@ def test_run_writes_tables_and_prints_summary(fake_engine, db_root, capsys):
     ).fetchall()
     assert runs == [(5, "landed")]
     tables = {"runs", "events", "history", "channels", "failures", "sensor_params"}
+    tables.add("navigator_params")  # empty: the fake engine runs no navigator
     assert {p.name for p in db_root.iterdir()} == tables
 
 

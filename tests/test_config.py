@@ -479,7 +479,7 @@ NW4 = "(NW = len(route.latitude_deg) = 4)"
         (
             ["store.tables=[runs,plots]"],
             "store.tables[1]='plots': must be one of 'runs', 'events', 'history', 'channels',"
-            " 'failures', 'sensor_params'",
+            " 'failures', 'sensor_params', 'navigator_params'",
         ),
         (["store.root=''"], "store.root='': must not be empty"),
         (["store.sweep_id=a/b"], "store.sweep_id='a/b': must be a non-empty name without '/'"),

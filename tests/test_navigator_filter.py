@@ -93,6 +93,7 @@ def _run_filter(truth, seed, t0=40.0, t1=240.0):
     Pt = np.zeros((nk.NF, nk.NF))
     Pt[: nm.NX, : nm.NX] = np.diag(sdp**2)
     gm_a, gm_q = np.zeros(3), np.zeros(3)
+    gain_x, gain_b = np.zeros((nm.NY, nk.NF)), np.zeros((nm.NY, len(BIAS_TYPES)))
     nb = len(BIAS_TYPES)
     V = np.zeros((nk.NF, nb))
     b = np.zeros(nb)
@@ -126,8 +127,9 @@ def _run_filter(truth, seed, t0=40.0, t1=240.0):
         valid = np.ones(nm.NY, dtype=np.bool_)
         valid[nm.Y_RA] = y[nm.Y_RA] < HRADAR_M
         nk.nf_update(
-            xh, Pt, V, b, Pb, z, valid, r_var, geo, bias_of_meas, residual, residual_var, ws, wsb, C
-        )
+            xh, Pt, V, b, Pb, z, valid, r_var, geo, bias_of_meas, residual, residual_var, ws,
+            wsb, C, gain_x, gain_b,
+        )  # fmt: skip
         xc = xh[: nm.NX]  # x̂ is the bias-compensated estimate
         P = (Pt + V @ Pb @ V.T)[: nm.NX, : nm.NX]
         e = xt[k + 1] - xc

@@ -206,6 +206,7 @@ def test_layout(fake_config, fake_result, db_root):
         "history": db_root / "history" / "sweep_id=test" / f"{rid}.parquet",
         "failures": db_root / "failures" / "sweep_id=test" / f"{rid}.parquet",
         "sensor_params": db_root / "sensor_params" / "sweep_id=test" / f"{rid}.parquet",
+        "navigator_params": db_root / "navigator_params" / "sweep_id=test" / f"{rid}.parquet",
         "runs": db_root / "runs" / "sweep_id=test" / f"{rid}.parquet",
     }
     assert files_under(db_root) == sorted(paths.values())
@@ -215,7 +216,14 @@ def test_layout(fake_config, fake_result, db_root):
 
 def test_history_needs_program_history(db_root, fake_result):
     paths = write_run(make_config(db_root, history=False), fake_result)
-    assert set(paths) == {"channels", "events", "failures", "sensor_params", "runs"}
+    assert set(paths) == {
+        "channels",
+        "events",
+        "failures",
+        "sensor_params",
+        "navigator_params",
+        "runs",
+    }
 
 
 def test_only_configured_tables(db_root, fake_result):

@@ -50,6 +50,7 @@ from numba import njit
 ISOLATION_Z = 3.0
 OFFSET_TIME_S = 30.0  # time constant of the parity offsets' running mean
 WARM_UP_S = 2.0  # the offsets' first estimate, before any decision
+GROSS_OFFSET_S = 2.0  # running-mean time of the input parity offsets (gross failures)
 
 # per-channel float state columns
 (
@@ -106,6 +107,126 @@ def _glr_scan(ring: np.ndarray, count: int, head: int, n_window: int, a: float, 
 
 
 @njit(cache=True)
+def signature_restart(slot: int, sig_dx, sig_db, sig_acc, sig_age) -> None:
+    """Start every hypothesis' signature of onset slot ``slot`` afresh (a window boundary)."""
+    for h in range(sig_dx.shape[0]):
+        for i in range(sig_dx.shape[2]):
+            sig_dx[h, slot, i] = 0.0
+        for j in range(sig_db.shape[2]):
+            sig_db[h, slot, j] = 0.0
+        sig_acc[h, slot, 0] = 0.0
+        sig_acc[h, slot, 1] = 0.0
+        sig_age[h, slot] = 0
+
+
+@njit(cache=True)
+def signature_step(
+    Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual, residual_var, n_used, dt,
+    sig_dx, sig_db, sig_acc, sig_age, tmp,
+) -> None:  # fmt: skip
+    """Propagate every active failure signature through this tick's filter step.
+
+    Hypothesis h < 6: a unit bias on the active input h; h ≥ 6: a unit bias on one replica
+    of output h − 6 (the average moves by 1/n). Δx̂, Δb̂ are the estimate's response:
+    Δx̂ ← Φ Δx̂ + B_d Δb̂ (+ G_h dt for an input), then for each scalar update i the
+    innovation's signature g = D − H_i Δx̂ − Δb̂_own and Δx̂ += K_x g, Δb̂ += K_b g. The
+    accumulators are Σ g r/s and Σ g²/s.
+    """
+    nf = Phi.shape[0]
+    nb = Bd.shape[1]
+    for h in range(sig_dx.shape[0]):
+        for sl in range(sig_dx.shape[1]):
+            if sig_age[h, sl] < 0:
+                continue
+            dx = sig_dx[h, sl]
+            db = sig_db[h, sl]
+            for i in range(nf):
+                acc = G[i, h] * dt if h < 6 else 0.0
+                for k in range(nf):
+                    acc += Phi[i, k] * dx[k]
+                for j in range(nb):
+                    acc += Bd[i, j] * db[j]
+                tmp[i] = acc
+            for i in range(nf):
+                dx[i] = tmp[i]
+            for i in range(8):
+                if not math.isfinite(residual[i]) or residual_var[i] <= 0.0:
+                    continue
+                g = 1.0 / n_used[i] if (h >= 6 and i == h - 6 and n_used[i] > 0) else 0.0
+                for k in range(nf):
+                    g -= H[i, k] * dx[k]
+                jb = bias_of_meas[i]
+                if jb >= 0:
+                    g -= db[jb]
+                for k in range(nf):
+                    dx[k] += gain_x[i, k] * g
+                for j in range(nb):
+                    db[j] += gain_b[i, j] * g
+                sig_acc[h, sl, 0] += g * residual[i] / residual_var[i]
+                sig_acc[h, sl, 1] += g * g / residual_var[i]
+            sig_age[h, sl] += 1
+
+
+@njit(cache=True)
+def _best_signature(h: int, max_age: int, sig_acc, sig_age):
+    """(λ, ν̂, σ_ν, slot) of hypothesis h over its onsets no older than ``max_age``."""
+    best_l, best_nu, best_sd, best_sl = 0.0, 0.0, math.inf, -1
+    for sl in range(sig_acc.shape[1]):
+        age = sig_age[h, sl]
+        if age <= 0 or age > max_age:
+            continue
+        gg = sig_acc[h, sl, 1]
+        if gg <= 0.0:
+            continue
+        gr = sig_acc[h, sl, 0]
+        lam = gr * gr / gg
+        if lam > best_l:
+            best_l, best_nu, best_sd, best_sl = lam, gr / gg, 1.0 / math.sqrt(gg), sl
+    return best_l, best_nu, best_sd, best_sl
+
+
+@njit(cache=True)
+def _gross_input(t_m, n, total, meas, valid, healthy, ch_type, sigma2, thr, dstate, dt):
+    """Single-sample parity test of an input type's replicas for gross failures (hardover,
+    null, large jumps), before they corrupt the filter. The parity's offset (the replicas'
+    relative bias, misalignment times the body rates, scale factors) is tracked by a
+    running mean of ``GROSS_OFFSET_S``; the test is λ₁ = (p − o)²/var p against the Bayes
+    threshold. Isolation: with three or more replicas the largest λ₁; with two (p₁ = −p₂)
+    the replica whose sample jumped most since the last tick. Returns (score λ₁ − thr,
+    channel, ν̂, σ) with score ≤ 0 when there is no decision."""
+    best_s, best_c, best_nu, best_sd, best_jump = 0.0, -1, 0.0, 0.0, -1.0
+    var_p = sigma2 * n / (n - 1)
+    k = GROSS_OFFSET_S / dt
+    for c in range(meas.shape[0]):
+        if ch_type[c] != t_m or not valid[c] or not healthy[c]:
+            continue
+        p = meas[c] - (total - meas[c]) / (n - 1)
+        st = dstate[c]
+        jump = abs(meas[c] - st[D_PREV]) if st[D_HAS_PREV] > 0.5 else 0.0
+        st[D_PREV] = meas[c]
+        st[D_HAS_PREV] = 1.0
+        if st[D_OFFSET_N] < WARM_UP_S / dt:
+            st[D_OFFSET] += (p - st[D_OFFSET]) / (st[D_OFFSET_N] + 1.0)
+            st[D_OFFSET_N] += 1.0
+            continue
+        e = p - st[D_OFFSET]
+        lam = e * e / var_p
+        if lam <= thr:
+            st[D_OFFSET] += e / (k + 1.0)
+            continue
+        if n == 2:
+            if jump > best_jump:
+                best_jump = jump
+                best_s, best_c, best_nu, best_sd = lam - thr, c, e, math.sqrt(var_p)
+        elif lam - thr > best_s:
+            best_s, best_c, best_nu, best_sd = lam - thr, c, e, math.sqrt(var_p)
+    if n == 2 and best_c >= 0:
+        # the level of the jumped replica: its parity's sign as seen from it
+        best_nu = meas[best_c] - (total - meas[best_c]) - dstate[best_c, D_OFFSET]
+    return best_s, best_c, best_nu, best_sd
+
+
+@njit(cache=True)
 def detect_tick(
     t: float,
     meas: np.ndarray,
@@ -113,6 +234,7 @@ def detect_tick(
     healthy: np.ndarray,
     ch_type: np.ndarray,
     ch_rep: np.ndarray,
+    active_input: np.ndarray,
     sigma2: np.ndarray,
     gm_a: np.ndarray,
     residual: np.ndarray,
@@ -126,22 +248,59 @@ def detect_tick(
     iring: np.ndarray,
     icount: np.ndarray,
     ihead: np.ndarray,
+    sig_acc: np.ndarray,
+    sig_age: np.ndarray,
+    window_ticks: int,
+    inputs_on: bool,
+    phase: int,
+    mis_sd: np.ndarray,
+    sf_sd: np.ndarray,
+    u_avg: np.ndarray,
+    u_ema: np.ndarray,
     dt: float,
     out: np.ndarray,
 ) -> int:
-    """One tick of the output detectors after the filter's update.
+    """One tick of the detectors.
 
-    ``sigma2[m]`` is one replica's noise variance of output m (0..7, Table 1 order 7..14),
-    ``gm_a[m]`` its Gauss-Markov factor (0: white), ``residual``/``residual_var`` the
-    filter's sequential innovations. ``det_prm`` rows per output type: (window ticks,
-    threshold λ, BTHRSH, FTHRSH, healing ticks) in SI. ``out`` receives at most one
-    action: (kind, channel, ν̂, σ_ν) with kind 1 = isolated, 2 = healed; returns the
-    number of actions (0 or 1) — one change per tick keeps the bookkeeping simple.
+    ``phase`` 0: before the filter's propagation, the inputs' single-sample parity tests for
+    gross failures. 1: before the filter's update, the output parity detectors and healers
+    (a replica isolated here leaves this tick's average); ``residual``/``residual_var`` are
+    then the predicted innovations of the averaged outputs (z̄ − ŷ) and their variances.
+    2: after the update and the signatures' step, the signature detectors of the inputs and
+    of single output replicas.
+
+    Per sensor type (Table 1 index t = 1..14, row t − 1): ``sigma2`` one replica's noise
+    variance, ``gm_a`` its Gauss-Markov factor (0: white), ``det_prm`` (window ticks,
+    threshold λ, BTHRSH, FTHRSH, healing ticks) in SI. ``out`` receives at most one action:
+    (kind, channel, ν̂, σ_ν, signature slot or −1) with kind 1 = isolated, 2 = healed;
+    returns the number of actions (0 or 1): one change per tick.
     """
     n_ch = meas.shape[0]
     n_out = 0
-    for m in range(8):
-        t_m = m + 7
+    out[4] = -1.0
+    pre = phase == 1
+    gross = phase == 0
+    # the decision: the most probable failure hypothesis, if it beats "no failure"
+    # (log posterior odds λ/2 − ln((1 − P)/P) > 0); a healing takes precedence
+    best_score = 0.0
+    healing = False
+    if gross:
+        # the inputs' means over the healthy replicas and their running means
+        for m in range(6):
+            n = 0
+            total = 0.0
+            for c in range(n_ch):
+                if ch_type[c] == m + 1 and valid[c] and healthy[c]:
+                    n += 1
+                    total += meas[c]
+            if n > 0:
+                u_avg[m] = total / n
+                if u_ema[6 + m] == 0.0:
+                    u_ema[m] = u_avg[m]
+                    u_ema[6 + m] = 1.0
+                u_ema[m] += (u_avg[m] - u_ema[m]) * dt / GROSS_OFFSET_S
+    for m in range(14):
+        t_m = m + 1
         # the healthy, valid replicas of this type
         n = 0
         total = 0.0
@@ -149,17 +308,58 @@ def detect_tick(
             if ch_type[c] == t_m and valid[c] and healthy[c]:
                 n += 1
                 total += meas[c]
+        if gross:
+            if t_m <= 6 and n >= 2 and inputs_on:
+                # the parity's variance grows with the replicas' relative misalignment and
+                # scale factor times the inputs' departure from their running means
+                base = 0 if t_m <= 3 else 3
+                dev = 0.0
+                for k in range(3):
+                    d = u_avg[base + k] - u_ema[base + k]
+                    dev += d * d * (sf_sd[m] ** 2 if base + k == m else mis_sd[m] ** 2)
+                sc, c_f, nu_f, sd_f = _gross_input(
+                    t_m, n, total, meas, valid, healthy, ch_type, sigma2[m] + 2.0 * dev,
+                    det_prm[m, 1], dstate, dt,
+                )  # fmt: skip
+                if sc > best_score and not healing:
+                    best_score = sc
+                    out[0] = 1.0
+                    out[1] = c_f
+                    out[2] = nu_f
+                    out[3] = sd_f
+                    out[4] = -1.0
+                    n_out = 1
+            continue
         a = gm_a[m]
         n_win = int(det_prm[m, 0])
         thr = det_prm[m, 1]
-        # the averaged innovation ring of the type (for dual isolation)
+        max_age = n_win + window_ticks
+        # the averaged innovation ring of an output type (for dual isolation)
         Li = iring.shape[1]
-        if math.isfinite(residual[m]) and residual_var[m] > 0.0:
+        if pre and math.isfinite(residual[m - 6]) and residual_var[m - 6] > 0.0:
             ihead[m] = (ihead[m] + 1) % Li
-            iring[m, ihead[m], 0] = residual[m] / residual_var[m]
-            iring[m, ihead[m], 1] = 1.0 / residual_var[m]
+            iring[m, ihead[m], 0] = residual[m - 6] / residual_var[m - 6]
+            iring[m, ihead[m], 1] = 1.0 / residual_var[m - 6]
             if icount[m] < Li:
                 icount[m] += 1
+        if phase == 2 and ((n == 1 and t_m > 6) or (t_m <= 6 and inputs_on)):
+            # a single replica, or the active input: the filter's innovations, along the
+            # failure signature (input parity is not used: the replicas' relative
+            # misalignment moves it by SDTM·√2 times the body rates in every manoeuvre)
+            lam, nu, sd, sl = _best_signature(m, max_age, sig_acc, sig_age)
+            if lam - thr > best_score and not healing:
+                for c in range(n_ch):
+                    is_active = t_m > 6 or ch_rep[c] == active_input[m]
+                    if ch_type[c] == t_m and valid[c] and healthy[c] and is_active:
+                        best_score = lam - thr
+                        out[0] = 1.0
+                        out[1] = c
+                        out[2] = nu
+                        out[3] = sd
+                        out[4] = sl
+                        n_out = 1
+        if not pre or t_m <= 6:
+            continue
         best_c = -1
         best_l = 0.0
         best_nu = 0.0
@@ -207,11 +407,13 @@ def detect_tick(
                     level = st[D_HEAL_SUM] / st[D_HEAL_N]
                     st[D_HEAL_SUM] = 0.0
                     st[D_HEAL_N] = 0.0
-                    if abs(level) < 0.5 * (det_prm[m, 2] + det_prm[m, 3]) and n_out == 0:
+                    if abs(level) < 0.5 * (det_prm[m, 2] + det_prm[m, 3]) and not healing:
+                        healing = True
                         out[0] = 2.0
                         out[1] = c
                         out[2] = level
                         out[3] = math.sqrt(var_p / det_prm[m, 4])
+                        out[4] = -1.0
                         n_out = 1
                 continue
             w = e - a * st[D_PREV] if st[D_HAS_PREV] > 0.5 else e
@@ -231,10 +433,11 @@ def detect_tick(
                 best_nu = nu
                 best_sd = sd
                 best_age = age
-        if best_c < 0 or best_l <= thr or n_out > 0:
+        if best_c < 0 or best_l - thr <= best_score or healing:
             continue
         failed = best_c
-        if n == 2:
+        sl_out = -1.0
+        if n == 2 and t_m >= 7:
             # p₁ = −p₂: the averaged innovation's step since θ says which replica moved
             sr = 0.0
             si = 0.0
@@ -253,9 +456,11 @@ def detect_tick(
                     if ch_type[c] == t_m and valid[c] and healthy[c] and c != best_c:
                         failed = c
                 best_nu = -best_nu
+        best_score = best_l - thr
         out[0] = 1.0
         out[1] = failed
         out[2] = best_nu
         out[3] = best_sd
+        out[4] = sl_out
         n_out = 1
     return n_out

@@ -304,6 +304,8 @@ def nf_update(
     ws: np.ndarray,
     wsb: np.ndarray,
     C: np.ndarray,
+    gain_x: np.ndarray,
+    gain_b: np.ndarray,
 ) -> None:
     """Sequential update with the valid averaged measurements ``z`` (Table 1 order).
 
@@ -311,7 +313,8 @@ def nf_update(
     ``bias_of_meas`` the index in b of each measurement's own bias (−1 if none). The
     sequential innovations (each about the estimate updated by the measurements before it)
     and their variances go to ``residual`` and ``residual_var`` (NaN where not valid): they
-    are independent, so their normalised squares sum to the NIS. ``ws`` scratch
+    are independent, so their normalised squares sum to the NIS; each update's gains on x̂
+    and b̂ go to rows of ``gain_x`` (NY, NF) and ``gain_b`` (NY, nb). ``ws`` scratch
     (9, NF, NF), ``wsb`` (3, nb). The MLS measurements include the noise states.
     """
     n = NF
@@ -345,6 +348,15 @@ def nf_update(
             r -= H[i, k] * (xh[k] - x0[k])
         residual[i] = r
         residual_var[i] = update_scalar(xh, Pt, V, b, Pb, r, H[i], jb, r_var[i], Kt, S, Kb, hP, SPb)
+        # the update's gains on x̂ (K̃ + V K_b, V updated) and on b̂, for the detectors'
+        # failure signatures
+        for k in range(n):
+            acc = Kt[k]
+            for j in range(b.shape[0]):
+                acc += V[k, j] * Kb[j]
+            gain_x[i, k] = acc
+        for j in range(b.shape[0]):
+            gain_b[i, j] = Kb[j]
 
 
 @njit(cache=True)

@@ -50,7 +50,9 @@ N_GM_A = 45  # 3 MLS noise-state transition factors a = exp(-dt/τ) (0: white ML
 N_GM_VAR = 48  # 3 MLS noise variances of one replica (σ²)
 N_IAS_REL = 51  # SDMNAS as a fraction: the IAS σ is this times the predicted airspeed
 N_DET_ON = 52  # 1: the failure detectors run (ICNTRL = 0)
-N_NAV_PRM = 53
+N_WINDOW = 53  # WINDOW (s)
+N_DET_INPUTS = 54  # 1: the input detectors run
+N_NAV_PRM = 55
 MLS_WHITE_FLOOR = 1e-4  # white measurement variance of correlated MLS, in units of σ²
 
 # Table 1 sensor type of each filter measurement (az, el, rng, IAS, φ, θ, ψ, RA)
@@ -162,6 +164,8 @@ def navigator_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, np.ndarr
     p[N_GUIDE] = 1.0 if prog.guidance_source == "estimate" else 0.0
     p[N_IMU] = 1.0 if nav.use_imu_attitude else 0.0
     p[N_HRADAR] = nav.radar_height_m
+    p[N_WINDOW] = nav.window_s
+    p[N_DET_INPUTS] = 1.0 if nav.detect_inputs else 0.0
     p[N_POSBND] = nav.position_bound_m
     p[N_VELBND] = nav.velocity_bound_mps
     p[N_ANGBND] = nav.angle_bound_deg * DEG
@@ -190,29 +194,35 @@ def navigator_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, np.ndarr
 
 
 def detector_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, float]:
-    """(per output type rows of (window ticks, λ threshold, BTHRSH, FTHRSH, healing ticks)
-    in SI; per output type one replica's noise variance (row 0; the airspeed's relative to
-    the speed when its noise is multiplicative, flagged negative) and Gauss-Markov factor
-    (row 1, 0 for white noise); 1 if the detectors run).
+    """(per sensor type (Table 1 row t − 1) the detector row (window ticks, λ threshold,
+    BTHRSH, FTHRSH, healing ticks) in SI; per type one replica's noise variance (row 0; the
+    airspeed's relative to the speed when its noise is multiplicative, flagged negative)
+    and Gauss-Markov factor (row 1, 0 for white noise); 1 if the detectors run).
 
     The threshold is the Bayes decision against "no failure" with prior P = PRIORI:
     λ/2 > ln((1 − P)/P)."""
     nav, s, dt = cfg.navigator, cfg.sensors, cfg.program.dt_s
-    det = np.zeros((8, 5))
-    for m in range(8):
-        t = 7 + m
-        p = nav.failure_prior[t - 1]
-        det[m, 0] = max(1, round(nav.estimation_windows[t - 1] * nav.window_s / dt))
+    det = np.zeros((14, 5))
+    for m in range(14):
+        p = nav.failure_prior[m]
+        det[m, 0] = max(1, round(nav.estimation_windows[m] * nav.window_s / dt))
         det[m, 1] = 2.0 * math.log((1.0 - p) / p)
-        det[m, 2] = nav.bias_threshold[t - 1] * TYPE_TO_SI[t - 1]
-        det[m, 3] = nav.failure_threshold[t - 1] * TYPE_TO_SI[t - 1]
+        det[m, 2] = nav.bias_threshold[m] * TYPE_TO_SI[m]
+        det[m, 3] = nav.failure_threshold[m] * TYPE_TO_SI[m]
         det[m, 4] = max(1, round(nav.healing_windows * nav.window_s / dt))
-    sig = np.zeros((2, 8))  # row 0: variance, row 1: Gauss-Markov factor a
-    sig[0, 0:3] = (np.asarray(s.mls.noise_sd[:3]) * np.array([DEG, DEG, 1.0])) ** 2
-    sig[0, 3] = -((s.airspeed.noise_sd_percent[0] / 100.0) ** 2)
-    sig[0, 4:7] = (np.asarray(s.attitude_gyro.noise_sd_deg[:3]) * DEG) ** 2
-    sig[0, 7] = s.radar_altimeter.noise_sd_m[0] ** 2
+    # row 0: variance, row 1: Gauss-Markov factor a, rows 2-3 (inputs): misalignment σ (rad)
+    # and scale-factor σ (fraction) of one replica
+    sig = np.zeros((4, 14))
+    for base, section in ((0, s.accelerometer), (3, s.rate_gyro)):
+        sig[2, base : base + 3] = max(section.misalignment_sd_deg) * DEG
+        sig[3, base : base + 3] = np.asarray(section.scale_factor_sd_percent[:3]) / 100.0
+    sig[0, 0:3] = (np.asarray(s.accelerometer.noise_sd_g[:3]) * G0) ** 2
+    sig[0, 3:6] = (np.asarray(s.rate_gyro.noise_sd_dps[:3]) * DEG) ** 2
+    sig[0, 6:9] = (np.asarray(s.mls.noise_sd[:3]) * np.array([DEG, DEG, 1.0])) ** 2
+    sig[0, 9] = -((s.airspeed.noise_sd_percent[0] / 100.0) ** 2)
+    sig[0, 10:13] = (np.asarray(s.attitude_gyro.noise_sd_deg[:3]) * DEG) ** 2
+    sig[0, 13] = s.radar_altimeter.noise_sd_m[0] ** 2
     if not s.mls.white_noise:
-        sig[1, 0:3] = math.exp(-(s.mls.sample_time_s or dt) / s.mls.noise_correlation_time_s)
+        sig[1, 6:9] = math.exp(-(s.mls.sample_time_s or dt) / s.mls.noise_correlation_time_s)
     on = 1.0 if (cfg.program.navigator and nav.detectors) else 0.0
     return det, sig, on

@@ -3,7 +3,8 @@
 It gathers what FINDS 3.0 spread over its summary, time line and output files: the sensor
 model parameters (Fig. 8, Table I, when sensors are simulated), the no-fail filter's
 initial conditions, noise and initial bias levels (Fig. 8, Tables II-III, when the
-navigator runs), the time line (Fig. 9),
+navigator runs), the detector and healer parameters (Tables IV-V, when the detectors run),
+the time line (Fig. 9),
 the touchdown "ENDPOINT DISPERSION DATA" (Fig. 10), and, by the PRNTPL
 flags, the configuration echo (OUTPS), a time-history printout (IPRNT, IHEAD), the CPU
 summary (CPUCHK) and debug descriptors (KPRINT). Units are the users' guide's: ft, kt, deg.
@@ -49,12 +50,20 @@ def format_summary(
     if result.navigator is not None:
         # imported here: the navigator's modules load numba, which a summary of a truth-only
         # run does not need
-        from finds.navigator.tables import initial_conditions, noise_levels_table
+        from finds.navigator.tables import navigator_param_rows
 
-        table_ii = initial_conditions_lines(initial_conditions(cfg, result))
-        table_iii = noise_levels_lines(noise_levels_table(cfg, result), cfg.aircraft.airspeed_kt)
+        rows = navigator_param_rows(cfg, result)
+        by_table: dict[str, list[dict]] = {}
+        for r in rows:
+            by_table.setdefault(r["summary_table"], []).append(r)
+        table_ii = initial_conditions_lines(by_table["II"])
+        table_iii = noise_levels_lines(by_table["III"], cfg.aircraft.airspeed_kt)
         lines += ["", "no-fail filter initial conditions (Fig. 8 Table II)", *table_ii]
         lines += ["", "no-fail filter noise and initial bias levels (Fig. 8 Table III)", *table_iii]
+        if "IV" in by_table:
+            table_iv = detector_lines(by_table["IV"], cfg.aircraft.airspeed_kt)
+            lines += ["", "detectors (Fig. 8 Table IV)", *table_iv]
+            lines += ["", "sensor healer (Fig. 8 Table V)", *healer_lines(by_table["V"])]
     lines += ["", "time line", *time_line(result, debug=program.debug_print > 0)]
     lines += ["", "endpoint dispersion", *endpoint_dispersion(result)]
     if program.print_every > 0:
@@ -361,6 +370,75 @@ def noise_levels_lines(rows: list[dict], airspeed_kt: float) -> list[str]:
         text = (
             f"    {r['label']:<14}  {_e(r['noise_sd']):>20}  {_e(r['average_bias']):>11}"
             f"  {used:>17}  {_nav_unit(r['unit']):<11}  {'; '.join(notes)}"
+        )
+        lines.append(text.rstrip())
+    return lines
+
+
+def _f5(value: float | None) -> str:
+    """Fig. 8's F-format for windows: 3.00000."""
+    return "N/A" if value is None else f"{value:.5f}"
+
+
+def detector_lines(rows: list[dict], airspeed_kt: float) -> list[str]:
+    """Users' guide Fig. 8 Table IV from the ``navigator_params`` rows of table "IV": the
+    MLS noise the detectors assume and the decision window, then per sensor type the prior,
+    the estimation window, the σ of a failure-level estimate from one window ("estimation
+    information") and the χ² decision threshold λ* = 2 ln((1 − P)/P); the simultaneous
+    (dual MLS) failures' priors."""
+    header = {r["variable"]: r for r in rows if r["section"] == "header"}
+    mls = header["mls_noise"]
+    tau = mls["noise_correlation_time_s"]
+    lines = [
+        f"  Detectors assume M.L.S. noise is {mls['note']}"
+        + ("" if tau is None else f" (tau = {tau:g} s)"),
+        f"  Detector Window Length = {_f5(header['decision_window']['window_s'])} Seconds",
+        f"  {'Sensor Type':<16}  {'Apriori Prob':>12}  {'Est. Window (sec)':>17}"
+        f"  {'Estimation Information (S.D.)':>29}  {'Decision Threshold (chi2)':>25}"
+        f"  {'Units':<6}  Note",
+    ]
+    titles = {
+        "single_failure": "Singular Failures:",
+        "dual_failure": "Simultaneous Multiple Failures:",
+    }
+    section = None
+    for r in rows:
+        if r["section"] == "header":
+            continue
+        if r["section"] != section:
+            section = r["section"]
+            lines.append(f"  {titles[section]}")
+        notes = [] if r["note"] is None else [r["note"]]
+        if r["noise_sd_relative"] is not None and r["estimate_sd"] is not None:
+            notes.append(f"S.D. at {airspeed_kt:g} kt (noise x airspeed)")
+        window = "" if r["window_s"] is None else _f5(r["window_s"])
+        info = "" if r["section"] == "dual_failure" else _e(r["estimate_sd"])
+        chi2 = "" if r["chi2_threshold"] is None else _e(r["chi2_threshold"])
+        text = (
+            f"    {r['label']:<14}  {_e(r['prior']):>12}  {window:>17}  {info:>29}"
+            f"  {chi2:>25}  {_nav_unit(r['unit']):<6}  {'; '.join(notes)}"
+        )
+        lines.append(text.rstrip())
+    return lines
+
+
+def healer_lines(rows: list[dict]) -> list[str]:
+    """Users' guide Fig. 8 Table V from the ``navigator_params`` rows of table "V": the
+    healer window, then per sensor type BTHRSH, FTHRSH and the decision threshold on the
+    failed replica's mean level over a healing window, (BTHRSH + FTHRSH)/2."""
+    header = next(r for r in rows if r["section"] == "header")
+    lines = [
+        f"  Healer Window Length = {_f5(header['window_s'])} Seconds",
+        f"  {'Sensor Type':<16}  {'Bias Est Threshold':>18}  {'Failure Est Threshold':>21}"
+        f"  {'Decision Threshold':>18}  {'Units':<6}  Note",
+    ]
+    for r in rows:
+        if r["section"] == "header":
+            continue
+        text = (
+            f"    {r['label']:<14}  {_e(r['bias_threshold']):>18}"
+            f"  {_e(r['failure_threshold']):>21}  {_e(r['heal_threshold']):>18}"
+            f"  {_nav_unit(r['unit']):<6}  {r['note'] or ''}"
         )
         lines.append(text.rstrip())
     return lines

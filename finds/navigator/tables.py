@@ -1,4 +1,5 @@
-"""The no-fail filter's start-up values: users' guide Fig. 8 Tables II and III.
+"""The navigator's start-up values and detector parameters: users' guide Fig. 8 Tables
+II-V.
 
 **Table II** (no-fail filter state initial conditions), one row per filter state and per
 bias-filter state: the initial estimation error (true − estimated) and the initial
@@ -21,9 +22,27 @@ IIMUF). The IAS noise is multiplicative: ``noise_sd`` is SDMNAS × the configure
 it by the predicted airspeed at each update. Time-correlated MLS noise (IWHMLS=0) gives
 its σ and ``noise_correlation_time_s``. The wind random walks are per square-root second.
 
+**Table IV** (detector parameters, when the detectors run: ICNTRL = 0), two header rows
+(the decision window WINDOW; whether the detectors assume white or coloured MLS noise) and
+one row per Table 1 sensor type: the a-priori failure probability PRIORI, the estimation
+window KMXEWH × WINDOW, the decision threshold λ* = 2 ln((1 − P)/P) of the GLR statistic
+(χ²(1) under no failure; a failure is declared when λ > λ*, i.e. λ/2 > ln((1 − P)/P)) and
+the "estimation information" as the σ of the failure level estimated from one full
+estimation window of a replica's parity (:func:`_estimate_sd`; None for the inputs, whose
+detectors follow the filter's innovations, and for a type with one replica). FINDS' PBFIC
+(initial information of the level estimators) has no counterpart: the estimators start
+with none. Three "simultaneous multiple failures" rows give PRIORJ for the MLS types; the
+detectors have no such hypothesis, so PRIORJ is echoed but not used.
+
+**Table V** (sensor healer parameters), a header row (the healer window KMXHLR × WINDOW)
+and per type BTHRSH, FTHRSH and the healer's decision threshold: a failed replica is
+readmitted when its parity's mean level over a healing window is below (BTHRSH +
+FTHRSH)/2, in the sensor's unit (FINDS printed a likelihood threshold in square units).
+The inputs are not healed.
+
 Values are in the guide's units (m, m/s, deg, m/s^2, deg/s), the units of
 ``sensor_params``; "not applicable" is None. The rows are the ``navigator_params`` table
-(:mod:`finds.store.schemas`) and the summary's Tables II-III (:mod:`finds.summary`).
+(:mod:`finds.store.schemas`) and the summary's Tables II-V (:mod:`finds.summary`).
 """
 
 from __future__ import annotations
@@ -76,8 +95,10 @@ OUTPUTS: tuple[str, ...] = tuple(s.name for s in SENSORS[6:])
 
 # the columns of every row, in the order of the navigator_params table
 COLUMNS: tuple[str, ...] = (
-    "summary_table",  # "II" or "III" (not "table": a reserved word in SQL)
-    "section",  # II: state | bias; III: process_noise | measurement_noise
+    "summary_table",  # "II" .. "V" (not "table": a reserved word in SQL)
+    # II: state | bias; III: process_noise | measurement_noise; IV: header | single_failure
+    # | dual_failure; V: header | healer
+    "section",
     "row_index",  # position within its table (Fig. 8's order)
     "variable",  # state name, sensor name, wind_x/wind_y or an input-error state name
     "label",  # Fig. 8's label
@@ -86,11 +107,19 @@ COLUMNS: tuple[str, ...] = (
     "unit",
     "initial_error",  # II: true − estimated at turn-on
     "initial_sd",  # II: initial σ (SDPIC, PBF0I)
-    "noise_sd",  # III: noise σ of one replica (SIG)
-    "noise_sd_relative",  # III: IAS σ as a fraction of the predicted airspeed (SDMNAS)
-    "noise_correlation_time_s",  # III: τ of time-correlated MLS noise
+    "noise_sd",  # III: noise σ of one replica (SIG); IV: the detectors' (the sensor model's)
+    "noise_sd_relative",  # III, IV: IAS σ as a fraction of the (predicted) airspeed
+    "noise_correlation_time_s",  # III, IV: τ of time-correlated MLS noise
     "average_bias",  # III: actual bias of the replicas used
-    "replicas_used",  # III: replications used (None for the wind)
+    "replicas_used",  # III: replications used (None for the wind); IV: replicas configured
+    "prior",  # IV: a-priori failure probability (PRIORI; PRIORJ for dual failures)
+    "window_s",  # IV: estimation window KMXEWH x WINDOW (header: WINDOW); V: KMXHLR x WINDOW
+    "estimate_sd",  # IV: σ of a failure-level estimate from one estimation window
+    "chi2_threshold",  # IV: λ* = 2 ln((1 − P)/P), the GLR statistic's decision threshold
+    "bias_threshold",  # V: BTHRSH
+    "failure_threshold",  # V: FTHRSH
+    "heal_threshold",  # V: the healer's decision threshold (BTHRSH + FTHRSH)/2
+    "note",
 )
 
 _PAIR_AXES = {"rate_gyro": "pqr", "accelerometer": "xyz"}
@@ -191,8 +220,8 @@ def _bias_state(cfg: FindsConfig, drawn: _Drawn, t: int, var: float) -> dict:
 
 
 def navigator_param_rows(cfg: FindsConfig, result: RunResult) -> list[dict]:
-    """Fig. 8 Tables II and III as rows (:data:`COLUMNS`); [] when the navigator did not
-    run."""
+    """Fig. 8 Tables II and III, and IV and V when the detectors run (ICNTRL = 0), as rows
+    (:data:`COLUMNS`); [] when the navigator did not run."""
     if result.navigator is None:
         return []
     p, bias_type, bias_var, _ = ns.navigator_arrays(cfg)
@@ -268,12 +297,140 @@ def navigator_param_rows(cfg: FindsConfig, result: RunResult) -> list[dict]:
                 replicas_used=n,
             )
         )
+    parts = [("II", table_ii), ("III", table_iii)]
+    if cfg.navigator.detectors:
+        table_iv, table_v = detector_rows(cfg)
+        parts += [("IV", table_iv), ("V", table_v)]
     rows = []
-    for table, part in (("II", table_ii), ("III", table_iii)):
+    for table, part in parts:
         for j, row in enumerate(part):
             row.update(summary_table=table, row_index=j)
             rows.append(row)
     return rows
+
+
+_DUAL = ("mls_azimuth", "mls_elevation", "mls_range")  # PRIORJ's order
+INPUTS_OFF = "input detectors off"
+NOT_HEALED = "inputs are not healed"
+PRIORJ_UNUSED = "not used: no simultaneous-failure hypothesis"
+
+
+def chi2_threshold(prior: float) -> float:
+    """λ* = 2 ln((1 − P)/P): a failure of prior P is declared when the GLR statistic λ
+    (χ²(1) under no failure) exceeds it, i.e. when its posterior odds beat "no failure"."""
+    return 2.0 * math.log((1.0 - prior) / prior)
+
+
+def _estimate_sd(var: float, a: float, n: int, ticks: int) -> float:
+    """σ of the failure level ν̂ a replica's parity detector estimates from one full
+    estimation window of ``ticks`` samples, for an onset at the window's start: the parity
+    against the mean of the n − 1 others has variance σ² n/(n − 1); the whitened parity
+    w_k = p_k − a p_{k−1} has variance q = (1 − a²) var p and the signature 1 then 1 − a
+    (:func:`finds.navigator.detect._glr_scan`). White noise (a = 0): σ √(n/(n−1)) / √N."""
+    q = (1.0 - a * a) * var * n / (n - 1)
+    return math.sqrt(q / (1.0 + (ticks - 1) * (1.0 - a) ** 2))
+
+
+def detector_rows(cfg: FindsConfig) -> tuple[list[dict], list[dict]]:
+    """Fig. 8 Tables IV (detector parameters) and V (sensor healer parameters), without
+    their ``summary_table`` and ``row_index``; values in the guide's units."""
+    nav = cfg.navigator
+    det, sig, _ = ns.detector_arrays(cfg)
+    white = bool(cfg.sensors.mls.white_noise)
+    tau = None if white else float(cfg.sensors.mls.noise_correlation_time_s)
+    table_iv = [
+        _row(
+            section="header",
+            variable="decision_window",
+            label="Detector Window Length",
+            unit="s",
+            window_s=float(nav.window_s),
+        ),
+        _row(
+            section="header",
+            variable="mls_noise",
+            label="Detectors assume MLS noise is",
+            unit="s",
+            noise_correlation_time_s=tau,
+            note="WHITE" if white else "COLORED",
+        ),
+    ]
+    heal_s = float(nav.healing_windows * nav.window_s)
+    table_v = [
+        _row(
+            section="header",
+            variable="healer_window",
+            label="Healer Window Length",
+            unit="s",
+            window_s=heal_s,
+        )
+    ]
+    for m, s in enumerate(SENSORS):
+        n = int(getattr(cfg.sensors, s.family).replicas)
+        var, a = float(sig[0, m]), float(sig[1, m])
+        relative = None
+        if var < 0.0:  # multiplicative airspeed noise: shown at AIRSPE, as in Table III
+            relative = math.sqrt(-var)
+            var = (relative * cfg.aircraft.airspeed_kt * KT) ** 2
+        else:
+            var /= s.si**2
+        est_sd, note = None, None
+        if s.index <= 6:
+            note = None if nav.detect_inputs else INPUTS_OFF
+        elif n >= 2:
+            est_sd = _estimate_sd(var, a, n, int(det[m, 0]))
+        else:
+            note = "one replica: the filter's innovations"
+        table_iv.append(
+            _row(
+                section="single_failure",
+                variable=s.name,
+                label=LABELS[s.name],
+                sensor=s.name,
+                unit=s.unit,
+                noise_sd=math.sqrt(var),
+                noise_sd_relative=relative,
+                noise_correlation_time_s=tau if 7 <= s.index <= 9 else None,
+                replicas_used=n,
+                prior=float(nav.failure_prior[m]),
+                window_s=float(nav.estimation_windows[m] * nav.window_s),
+                estimate_sd=est_sd,
+                chi2_threshold=chi2_threshold(nav.failure_prior[m]),
+                note=note,
+            )
+        )
+        bth, fth = float(nav.bias_threshold[m]), float(nav.failure_threshold[m])
+        heal_note = None
+        if s.index <= 6:
+            heal_note = NOT_HEALED if nav.detect_inputs else f"{INPUTS_OFF}; {NOT_HEALED}"
+        table_v.append(
+            _row(
+                section="healer",
+                variable=s.name,
+                label=LABELS[s.name],
+                sensor=s.name,
+                unit=s.unit,
+                window_s=heal_s,
+                bias_threshold=bth,
+                failure_threshold=fth,
+                heal_threshold=0.5 * (bth + fth),
+                note=heal_note,
+            )
+        )
+    for name, prior in zip(_DUAL, nav.dual_failure_prior, strict=True):
+        s = BY_NAME[name]
+        table_iv.append(
+            _row(
+                section="dual_failure",
+                variable=name,
+                label=LABELS[name],
+                sensor=name,
+                unit=s.unit,
+                prior=float(prior),
+                note=PRIORJ_UNUSED,
+            )
+        )
+    return table_iv, table_v
 
 
 def initial_conditions(cfg: FindsConfig, result: RunResult) -> list[dict]:
@@ -284,3 +441,13 @@ def initial_conditions(cfg: FindsConfig, result: RunResult) -> list[dict]:
 def noise_levels_table(cfg: FindsConfig, result: RunResult) -> list[dict]:
     """Fig. 8 Table III: the no-fail filter noise and initial bias levels."""
     return [r for r in navigator_param_rows(cfg, result) if r["summary_table"] == "III"]
+
+
+def detector_table(cfg: FindsConfig, result: RunResult) -> list[dict]:
+    """Fig. 8 Table IV: the detector parameters ([] without the detectors)."""
+    return [r for r in navigator_param_rows(cfg, result) if r["summary_table"] == "IV"]
+
+
+def healer_table(cfg: FindsConfig, result: RunResult) -> list[dict]:
+    """Fig. 8 Table V: the sensor healer parameters ([] without the detectors)."""
+    return [r for r in navigator_param_rows(cfg, result) if r["summary_table"] == "V"]

@@ -32,7 +32,8 @@ from finds.sensors.catalog import FAILURE_TYPES, SENSOR_TYPES
 from finds.store.ids import RunIds, current_code_version
 from finds.units import FT, KT
 
-SCHEMA_VERSION = "2"  # 2: runs.job_id and runs.error; the sweeps table
+# 2: runs.job_id and runs.error; the sweeps table. 3: navigator_params Tables IV-V columns
+SCHEMA_VERSION = "3"
 
 # Key configuration parameters copied into typed ``runs`` columns, so sweeps can be grouped
 # without parsing config_json: (column, config group, config field, type).
@@ -200,12 +201,16 @@ SENSOR_PARAMS_SCHEMA = _schema(
     ],
 )
 
-# The users' guide summary Tables II-III (Fig. 8), the no-fail filter's start-up values:
-# ``summary_table`` "II" (a state's or bias state's initial error, true − estimated, and
-# initial σ) or "III" (a process or measurement noise's σ per replica, the average actual
-# bias and the replications used), in the guide's units (``unit``; "1" for misalignment
-# and scale-factor states). NULL where a column does not apply to the row; no rows when
-# the navigator did not run. finds.navigator.tables defines the rows.
+# The users' guide summary Tables II-V (Fig. 8), the no-fail filter's start-up values and
+# the detector parameters: ``summary_table`` "II" (a state's or bias state's initial
+# error, true − estimated, and initial σ), "III" (a process or measurement noise's σ per
+# replica, the average actual bias and the replications used), "IV" (per sensor type the
+# detectors' prior, estimation window, σ of a failure-level estimate and χ² decision
+# threshold; PRIORJ rows; header rows) or "V" (the healer's window, BTHRSH, FTHRSH and
+# decision threshold), in the guide's units (``unit``; "1" for misalignment and
+# scale-factor states). NULL where a column does not apply to the row; no rows when the
+# navigator did not run, no IV-V rows without the detectors. finds.navigator.tables
+# defines the rows.
 NAVIGATOR_PARAMS_SCHEMA = _schema(
     "navigator_params",
     [
@@ -226,6 +231,14 @@ NAVIGATOR_PARAMS_SCHEMA = _schema(
         pa.field("noise_correlation_time_s", pa.float64()),
         pa.field("average_bias", pa.float64()),
         pa.field("replicas_used", pa.int16()),
+        pa.field("prior", pa.float64()),
+        pa.field("window_s", pa.float64()),
+        pa.field("estimate_sd", pa.float64()),
+        pa.field("chi2_threshold", pa.float64()),
+        pa.field("bias_threshold", pa.float64()),
+        pa.field("failure_threshold", pa.float64()),
+        pa.field("heal_threshold", pa.float64()),
+        pa.field("note", pa.string()),
     ],
 )
 
@@ -447,7 +460,8 @@ def sensor_params_table(cfg: FindsConfig, result: RunResult, ids: RunIds) -> pa.
 
 def navigator_params_table(cfg: FindsConfig, result: RunResult, ids: RunIds) -> pa.Table:
     """One row per no-fail filter state and noise: initial errors, σs, noise levels and
-    biases (the users' guide summary Tables II-III); empty without the navigator."""
+    biases (the users' guide summary Tables II-III), and the detector and healer parameters
+    (Tables IV-V) when the detectors run; empty without the navigator."""
     # here, not at the top: the navigator loads numba, which readers of the schemas never need
     from finds.navigator.tables import navigator_param_rows
 

@@ -361,6 +361,10 @@ class NavigatorConfig:
     use_imu_attitude: bool = False  # IIMUF: update with the attitude gyros
     # ICNTRL = 0: the failure detectors run with the filter (1: the filter alone)
     detectors: bool = True
+    # "glr": the likelihood-ratio bank (FINDS); "innovation_gate": the baseline, per-
+    # measurement χ² innovation gating with replica voting (PX4 EKF2, ArduPilot EKF3)
+    detector: str = "glr"
+    gate_sigmas: float = 5.0  # the baseline's innovation gate (EKF2_*_GATE, EK3_*_I_GATE/100)
     # the input (accelerometer, rate-gyro) detectors read the filter's innovations; they
     # need a filter whose error model covers the triads' errors (docs/detection.md)
     detect_inputs: bool = False
@@ -993,6 +997,8 @@ RULES: dict[str, Callable[[Any], str | None]] = {
     "navigator.angle_bound_deg": POSITIVE,
     "navigator.radar_height_m": POSITIVE,
     "navigator.window_s": _range(0.0, 10.0, lo_open=True),
+    "navigator.detector": _one_of(("glr", "innovation_gate")),
+    "navigator.gate_sigmas": _range(1.0, 100.0),
     "navigator.estimation_windows": _range(1, 20),
     "navigator.healing_windows": _range(1, 60),
     "navigator.failure_prior": _range(0.0, 1.0, lo_open=True, hi_open=True),

@@ -530,6 +530,7 @@ def _apply_detection(
             dstate[k, dt_mod.D_HAS_PREV] = 0.0
             dstate[k, dt_mod.D_HEAL_N] = 0.0
             dstate[k, dt_mod.D_HEAL_SUM] = 0.0
+            dstate[k, dt_mod.D_HEAL_SQ] = 0.0
     icount[h] = 0
     obs[_DESC_FAILURE_LEVEL] = nu * _NAV_TYPE_OUT[h]
     obs[_DESC_FAILURE_LEVEL_SD] = out[3] * _NAV_TYPE_OUT[h]
@@ -601,7 +602,7 @@ def _screen(
     nav_prm, det_prm, det_sig, z, z_valid, n_used, u_now, u_prev, yhat, bh, bias_of_meas,
     residual_var, r_pre, v_pre, r_var, xh, Pb, V, bias_type, bias_var, sigma2, dstate, wring,
     wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
-    window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+    gate_count, window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
 ):  # fmt: skip
     """The parity detectors and healers ahead of the filter: phase 0 the inputs' gross
     failures before the propagation, phase 1 the outputs before the update. A replica
@@ -610,21 +611,41 @@ def _screen(
     skips, is a failure to detect), the averages the filter's ``valid``."""
     for i in range(8):
         r_pre[i] = np.nan
-        v_pre[i] = np.nan
-        if z_valid[i] and math.isfinite(residual_var[i]):
+        if math.isfinite(residual_var[i]):
+            v_pre[i] = residual_var[i]  # the last innovation variance the filter had
+        if z_valid[i] and math.isfinite(v_pre[i]) and v_pre[i] > 0.0:
             r = z[i] - yhat[i]
             if i in (0, 1, 4, 5, 6):
                 r = nk.wrap(r)
             if bias_of_meas[i] >= 0:
                 r -= bh[bias_of_meas[i]]
             r_pre[i] = r
-            v_pre[i] = residual_var[i]  # last tick's innovation variance
+    if nav_prm[ns.N_GATE] > 0.0 and phase == 0:
+        return n_ev  # the baseline gates the outputs only
+    if phase == 1 and nav_prm[ns.N_GATE] > 0.0:
+        n_act = dt_mod.gate_tick(
+            meas, det_valid, healthy, ch_type, ch_rep, yhat, r_pre, v_pre, z_valid,
+            nav_prm[ns.N_GATE], window_ticks, gate_count, out,
+        )  # fmt: skip
+        if n_act > 0:
+            n_ev = _apply_detection(
+                t, out, healthy, valid, ch_type, ch_rep, active_input, input_comp, xh, bh, Pb,
+                V, bias_type, bias_var, u_now, dstate, wcount, icount, sig_dx, sig_db, sig_age,
+                n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+            )  # fmt: skip
+            nk.gather(
+                meas, valid, healthy, ch_type, ch_rep, active_input, u_now, z, z_valid, n_used
+            )
+            for i in range(6):
+                u_now[i] -= input_comp[i]
+            _measurement_setup(z_valid, z, n_used, yhat, nav_prm, r_var)
+        return n_ev
     _detector_sigma2(det_sig, yhat, sigma2)
     n_act = dt_mod.detect_tick(
-        t, meas, det_valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], r_pre,
-        v_pre, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead, sig_acc,
-        sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, phase, det_sig[2], det_sig[3],
-        u_avg, u_ema, dt, out,
+        t, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1],
+        r_pre, v_pre, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
+        sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, phase, det_sig[2],
+        det_sig[3], u_avg, u_ema, dt, out,
     )  # fmt: skip
     if n_act == 0:
         return n_ev
@@ -651,7 +672,9 @@ def _detect(
     ev_t, ev_code, ev_ints, ev_f,
 ):  # fmt: skip
     """The signature detectors after the filter's update: the failure signatures' step,
-    then the decision on the inputs and on single output replicas."""
+    then the decision on the inputs and on single output replicas (not with the baseline)."""
+    if nav_prm[ns.N_GATE] > 0.0:
+        return n_ev
     if sig_tick[0] % window_ticks == 0:
         dt_mod.signature_restart(
             (sig_tick[0] // window_ticks) % sig_dx.shape[1], sig_dx, sig_db, sig_acc, sig_age
@@ -664,7 +687,7 @@ def _detect(
         )  # fmt: skip
     _detector_sigma2(det_sig, yhat, sigma2)
     n_act = dt_mod.detect_tick(
-        t, meas, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], residual,
+        t, meas, valid, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], residual,
         residual_var, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
         sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, 2, det_sig[2],
         det_sig[3], u_avg, u_ema, dt, out,
@@ -947,9 +970,10 @@ def _fly_kernel(
     ihead = np.zeros(14, dtype=np.int64)
     det_out = np.zeros(5)
     r_pre = np.zeros(8)
-    v_pre = np.zeros(8)
+    v_pre = np.full(8, np.nan)
     u_avg = np.zeros(6)
     u_ema = np.zeros(12)  # running means of the inputs, then "initialised" flags
+    gate_count = np.zeros(8, dtype=np.int64)  # the baseline's rejections in a row
     sigma2 = np.zeros(14)
     ch_type = np.zeros(n_ch, dtype=np.int64)
     ch_rep = np.zeros(n_ch, dtype=np.int64)
@@ -1438,7 +1462,7 @@ def _fly_kernel(
                     yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, r_var, xh, Pb, Vn,
                     nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
                     iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
-                    window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                    gate_count, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
                 )  # fmt: skip
             code = _navigator_tick(
                 nav_start, dt, g0, truth_nav, meas, nav_valid, healthy, ch_type, ch_rep,
@@ -1455,8 +1479,9 @@ def _fly_kernel(
                         input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used, u_now,
                         u_prev, yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, r_var, xh,
                         Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead,
-                        pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
-                        window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                        pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg,
+                        u_ema, gate_count, window_ticks, det_out, n_ev, obs, ev_t, ev_code,
+                        ev_ints, ev_f,
                     )  # fmt: skip
                 code = _navigator_correct(
                     first_nav, truth_nav, xh, Pt, Vn, bh, Pb, nav_bias_type, u_mid, u_now,

@@ -15,6 +15,8 @@ angle_bound_deg: 10.0          # ANGBND
 radar_height_m: 30.48          # HRADAR
 # failure detection, isolation and healing (docs/detection.md)
 detectors: true                # ICNTRL=0: detectors run with the filter (false: ICNTRL=1)
+detector: glr                  # glr (FINDS' bank) | innovation_gate (the PX4/ArduPilot baseline)
+gate_sigmas: 5.0               # the baseline's innovation gate (σ)
 detect_inputs: false           # accelerometer and rate-gyro detectors (need navigator=matched)
 window_s: 1.0                  # WINDOW: decision window (s)
 estimation_windows: [3, 3, 3, 3, 3, 3, 1, 1, 1, 1, 1, 1, 1, 1]   # KMXEWH (WINDOWs)

@@ -37,7 +37,8 @@ isolates when |μ̂|/σ_μ exceeds ``ISOLATION_Z``; until then the detection wai
 Healing. A failed replica keeps its parity against the healthy ones. At the end of each
 healing window (KMXHLR × WINDOW) the window's mean level ν̂ is tested between "normal
 bias ≤ BTHRSH" and "failure ≥ FTHRSH": the replica is readmitted when
-|ν̂| < (BTHRSH + FTHRSH)/2.
+|ν̂| < (BTHRSH + FTHRSH)/2 and the window's parity variance is below
+``HEAL_VARIANCE_RATIO`` times the normal one (an increased-noise failure keeps its mean).
 """
 
 from __future__ import annotations
@@ -50,6 +51,7 @@ from numba import njit
 ISOLATION_Z = 3.0
 OFFSET_TIME_S = 30.0  # time constant of the parity offsets' running mean
 WARM_UP_S = 2.0  # the offsets' first estimate, before any decision
+HEAL_VARIANCE_RATIO = 4.0  # a healed replica's parity variance is below this × normal
 GROSS_OFFSET_S = 2.0  # running-mean time of the input parity offsets (gross failures)
 
 # per-channel float state columns
@@ -64,7 +66,7 @@ GROSS_OFFSET_S = 2.0  # running-mean time of the input parity offsets (gross fai
     D_THETA,  # its onset (ring index age, ticks back)
     D_HEAL_SUM,  # healing window: Σ (p − o)
     D_HEAL_N,  # samples in the healing window
-    D_HEAL_T0,  # start of the healing window (s)
+    D_HEAL_SQ,  # healing window: Σ (p − o)²
 ) = range(11)
 N_DSTATE = 11
 
@@ -231,6 +233,7 @@ def detect_tick(
     t: float,
     meas: np.ndarray,
     valid: np.ndarray,
+    filter_valid: np.ndarray,
     healthy: np.ndarray,
     ch_type: np.ndarray,
     ch_rep: np.ndarray,
@@ -399,15 +402,19 @@ def detect_tick(
             e = p - st[D_OFFSET]
             if not healthy[c]:
                 # healing: the failed replica's mean level over the healing window
-                if st[D_HEAL_N] == 0.0:
-                    st[D_HEAL_T0] = t
                 st[D_HEAL_SUM] += e
+                st[D_HEAL_SQ] += e * e
                 st[D_HEAL_N] += 1.0
                 if st[D_HEAL_N] >= det_prm[m, 4]:
                     level = st[D_HEAL_SUM] / st[D_HEAL_N]
+                    spread = st[D_HEAL_SQ] / st[D_HEAL_N] - level * level
                     st[D_HEAL_SUM] = 0.0
+                    st[D_HEAL_SQ] = 0.0
                     st[D_HEAL_N] = 0.0
-                    if abs(level) < 0.5 * (det_prm[m, 2] + det_prm[m, 3]) and not healing:
+                    # readmitted when its level is a normal bias and its noise normal
+                    normal = spread < HEAL_VARIANCE_RATIO * var_p
+                    small = abs(level) < 0.5 * (det_prm[m, 2] + det_prm[m, 3])
+                    if small and normal and not healing:
                         healing = True
                         out[0] = 2.0
                         out[1] = c
@@ -437,7 +444,18 @@ def detect_tick(
             continue
         failed = best_c
         sl_out = -1.0
-        if n == 2 and t_m >= 7:
+        limited = -1  # a replica at its stop limit (the filter already skips it)
+        n_limited = 0
+        for c in range(n_ch):
+            if ch_type[c] == t_m and valid[c] and healthy[c] and not filter_valid[c]:
+                limited = c
+                n_limited += 1
+        if n == 2 and n_limited == 1:
+            # a hardover: the replica at its stop limit is the failed one
+            if limited != best_c:
+                best_nu = -best_nu
+            failed = limited
+        elif n == 2 and t_m >= 7:
             # p₁ = −p₂: the averaged innovation's step since θ says which replica moved
             sr = 0.0
             si = 0.0
@@ -463,4 +481,49 @@ def detect_tick(
         out[3] = best_sd
         out[4] = sl_out
         n_out = 1
+    return n_out
+
+
+@njit(cache=True)
+def gate_tick(
+    meas, valid, healthy, ch_type, ch_rep, yhat, r_pre, v_pre, z_valid, gate, hold, count, out
+) -> int:
+    """The baseline detector before the filter's update: per-measurement innovation gating
+    as PX4 EKF2 and ArduPilot EKF3 do it. The test ratio of each averaged output is
+    r²/(gate² s); above 1 the measurement is not fused this tick (``z_valid`` cleared).
+    A type rejected ``hold`` ticks in a row is declared failed and the replica farthest
+    from the prediction is isolated (replica voting). ``count[m]`` holds the run of
+    rejections per output type. ``out``: (1, channel, level, NaN, −1); returns 0 or 1."""
+    n_out = 0
+    worst = 0.0
+    for m in range(8):
+        if not math.isfinite(r_pre[m]) or not (v_pre[m] > 0.0):
+            continue
+        ratio = r_pre[m] * r_pre[m] / (gate * gate * v_pre[m])
+        if ratio <= 1.0:
+            count[m] = 0
+            continue
+        z_valid[m] = False
+        count[m] += 1
+        if count[m] < hold or ratio <= worst:
+            continue
+        # the replica farthest from the prediction (angles are already wrapped in r_pre)
+        far, far_c = -1.0, -1
+        for c in range(meas.shape[0]):
+            if ch_type[c] == m + 7 and valid[c] and healthy[c]:
+                d = abs(meas[c] - yhat[m])
+                if m in (0, 1, 4, 5, 6):
+                    d = abs((meas[c] - yhat[m] + math.pi) % (2.0 * math.pi) - math.pi)
+                if d > far:
+                    far, far_c = d, c
+        if far_c >= 0:
+            worst = ratio
+            out[0] = 1.0
+            out[1] = far_c
+            out[2] = r_pre[m]
+            out[3] = math.nan
+            out[4] = -1.0
+            n_out = 1
+    if n_out:
+        count[int(ch_type[int(out[1])]) - 7] = 0
     return n_out

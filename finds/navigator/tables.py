@@ -298,7 +298,8 @@ def navigator_param_rows(cfg: FindsConfig, result: RunResult) -> list[dict]:
             )
         )
     parts = [("II", table_ii), ("III", table_iii)]
-    if cfg.navigator.detectors:
+    # Tables IV-V describe the likelihood-ratio bank (the baseline has neither)
+    if cfg.navigator.detectors and cfg.navigator.detector == "glr":
         table_iv, table_v = detector_rows(cfg)
         parts += [("IV", table_iv), ("V", table_v)]
     rows = []

@@ -29,7 +29,12 @@ from dataclasses import replace
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-SAMPLE = ["+experiment=users_guide_sample"]
+# the sample flown on the truth (IEST=0): the truth and sensor cases
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 FAMILIES = ("accelerometer", "rate_gyro", "mls", "airspeed", "attitude_gyro", "radar_altimeter")
 # the sample with Fig. 7's FILTRT.INP as the guide's Table II shows it: the six input biases
 # estimated, the attitude gyros used, guidance from the estimates (IEST=1)
@@ -37,8 +42,7 @@ NAVIGATOR = [
     *SAMPLE,
     "program.navigator=true",
     "program.guidance_source=estimate",
-    "navigator.use_imu_attitude=true",
-    "navigator.bias_states=[accel_x,accel_y,accel_z,rate_gyro_p,rate_gyro_q,rate_gyro_r]",
+    "navigator.detectors=false",
 ]
 TRUTH_ONLY = [*SAMPLE, "failures=none", *(f"sensors.{f}.replicas=0" for f in FAMILIES)]
 
@@ -110,7 +114,7 @@ def main() -> int:
         "sensors_kernel_wall_s_median": wall_sensors,
         "sensors_ratio_median": ratio_median,
         "sensors_ratio_min": ratio_min,
-        "navigator_case": "users_guide_sample, FILTER=T, IEST=1, 6 input biases, IIMUF=1",
+        "navigator_case": "users_guide_sample, FILTER=T, IEST=1, ICNTRL=1 (no detectors)",
         "navigator_real_time_factor": statistics.median(nav_rtf),
         "fly_overhead_s": python_overhead_s,
         "cold_compile_s": cold_s,

@@ -31,7 +31,14 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))  # in-process figures measure this checkout, like the commands
-BASE = ["+experiment=users_guide_sample", "wind.gust=true", "run.batch_size=50"]
+# the truth flight (IEST=0), as the sweep acceptance was measured
+BASE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+    "wind.gust=true",
+    "run.batch_size=50",
+]
 # the acceptance sweep: 5 failure presets (x 200 seeds, dual sensors, 1 Hz history)
 ACCEPTANCE_POINTS = [
     "failures=users_guide_el2_bias,mls_azimuth_1_bias,airspeed_1_bias,rate_gyro_q_1_ramp,"

@@ -56,7 +56,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=_seeds, default=range(1001, 1101), help="lo:hi")
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args(argv)
-    base = compose(["+experiment=users_guide_sample", "program.history=false", *args.overrides])
+    # the truth flight (IEST=0) unless the overrides say otherwise
+    truth = ["program.navigator=false", "program.guidance_source=truth"]
+    base = compose(
+        ["+experiment=users_guide_sample", *truth, "program.history=false", *args.overrides]
+    )
     base = replace(
         base, program=replace(base.program, stop_time_s=max(base.program.stop_time_s, 400.0))
     )

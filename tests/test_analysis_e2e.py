@@ -11,14 +11,19 @@ from analysis import plots, report
 from analysis.db import connect
 from finds.cli import main
 
-SAMPLE = "+experiment=users_guide_sample"
+# the users' guide sample flown on the truth (FILTER=F, IEST=0)
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 
 
 @pytest.fixture(scope="module")
 def flown(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("e2e") / "db"
     for seed in (1, 2):
-        argv = ["run", SAMPLE, "wind.gust=true", f"program.seed={seed}", f"store.root={root}"]
+        argv = ["run", *SAMPLE, "wind.gust=true", f"program.seed={seed}", f"store.root={root}"]
         assert main(argv) == 0
     return root
 

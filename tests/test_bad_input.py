@@ -7,7 +7,12 @@ import pytest
 
 from finds.cli import main
 
-SAMPLE = "+experiment=users_guide_sample"
+# the users' guide sample flown on the truth (FILTER=F, IEST=0)
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 ELEVEN = "[" + ",".join(["40.25"] * 11) + "]"
 
 
@@ -33,7 +38,7 @@ ELEVEN = "[" + ",".join(["40.25"] * 11) + "]"
 )
 def test_bad_input_one_line_exit_2_nothing_written(tmp_path, capsys, overrides, expected):
     root = tmp_path / "db"
-    status = main(["run", SAMPLE, f"store.root={root}", *overrides])
+    status = main(["run", *SAMPLE, f"store.root={root}", *overrides])
     err = capsys.readouterr().err
     assert status == 2, err
     lines = err.strip().splitlines()

@@ -21,7 +21,12 @@ from finds.summary import format_summary
 from finds.units import FT
 
 REPO = Path(__file__).resolve().parents[1]
-SAMPLE = "+experiment=users_guide_sample"
+# the users' guide sample flown on the truth (FILTER=F, IEST=0)
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 
 
 @pytest.fixture
@@ -139,7 +144,7 @@ def test_no_command_prints_help(capsys):
 
 
 def test_run_writes_tables_and_prints_summary(fake_engine, db_root, capsys):
-    assert main(["run", SAMPLE, f"store.root={db_root}", "program.seed=5"]) == 0
+    assert main(["run", *SAMPLE, f"store.root={db_root}", "program.seed=5"]) == 0
     out = capsys.readouterr().out
     (cfg,) = fake_engine.flown
     assert cfg.program.seed == 5 and cfg.runway.heading_deg == 30.0
@@ -189,7 +194,7 @@ def test_simulation_failure_exits_1_and_writes_nothing(fake_engine, db_root, cap
         raise FloatingPointError("state went NaN\nat t=12.3 s")
 
     fake_engine.fly = fly
-    assert main(["run", SAMPLE, f"store.root={db_root}"]) == 1
+    assert main(["run", *SAMPLE, f"store.root={db_root}"]) == 1
     err = one_error_line(capsys.readouterr().err)
     assert "simulation failed" in err and "t=12.3 s" in err
     assert not db_root.exists()
@@ -200,7 +205,7 @@ def test_write_failure_exits_1_and_leaves_no_file(monkeypatch, fake_engine, db_r
         raise PermissionError("read-only file system")
 
     monkeypatch.setattr(os, "replace", refuse)
-    assert main(["run", SAMPLE, f"store.root={db_root}"]) == 1
+    assert main(["run", *SAMPLE, f"store.root={db_root}"]) == 1
     assert "read-only" in one_error_line(capsys.readouterr().err)
     assert [p for p in db_root.rglob("*") if p.is_file()] == []
 
@@ -211,7 +216,7 @@ def test_hydra_app(monkeypatch, fake_engine, tmp_path, capsys):
     db = tmp_path / "db"
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(
-        sys, "argv", ["run", SAMPLE, f"store.root={db}", f"hydra.run.dir={tmp_path}/out"]
+        sys, "argv", ["run", *SAMPLE, f"store.root={db}", f"hydra.run.dir={tmp_path}/out"]
     )
     pipelines.run.main()
     assert "FINDS run" in capsys.readouterr().out
@@ -239,7 +244,7 @@ def test_hydra_app_bad_config_exits_2(tmp_path):
 
 
 def test_real_engine_users_guide_sample(db_root, capsys):
-    assert main(["run", SAMPLE, f"store.root={db_root}"]) == 0
+    assert main(["run", *SAMPLE, f"store.root={db_root}"]) == 0
     out = capsys.readouterr().out
     assert "endpoint dispersion" in out
     assert "CAT II DH: height" in out and "from the GPIP" in out

@@ -117,8 +117,8 @@ FIG7_FAILURES = replace(
 FIG7 = FindsConfig(
     program=replace(
         ProgramConfig(),
-        navigator=False,
-        guidance_source="truth",
+        navigator=True,  # FILTER=T
+        guidance_source="estimate",  # IEST=1
         stop_time_s=TSTOP,
         cpu_check=CPUCHK,
         history=PLOTS,
@@ -191,10 +191,14 @@ def test_preset_is_fig7_general_inp() -> None:
     assert compose(SAMPLE) == FIG7
 
 
-def test_preset_keeps_the_navigator_off_until_it_exists() -> None:
+def test_preset_is_the_full_fig7_case() -> None:
+    """FILTER=T, IEST=1 with the detectors (ICNTRL=0); the truth flight is an override."""
     cfg = compose(SAMPLE)
-    assert cfg.program.navigator is False
-    assert cfg.program.guidance_source == "truth"
+    assert cfg.program.navigator is True
+    assert cfg.program.guidance_source == "estimate"
+    assert cfg.navigator.detectors is True
+    truth = compose([*SAMPLE, "program.navigator=false", "program.guidance_source=truth"])
+    assert truth.program.navigator is False
     text = (CONF_DIR / "experiment" / "users_guide_sample.yaml").read_text()
     assert "FILTER=T" in text and "IEST=1" in text
 
@@ -371,7 +375,7 @@ NW4 = "(NW = len(route.latitude_deg) = 4)"
             "program.guidance_source='sometimes': must be one of 'truth', 'estimate'",
         ),
         (
-            ["program.guidance_source=estimate"],
+            ["program.navigator=false"],
             "program.guidance_source='estimate': needs program.navigator=true"
             " (IEST=1 needs FILTER)",
         ),

@@ -17,7 +17,12 @@ from finds.engine import fly
 from finds.events import Event
 from finds.units import FT
 
-SAMPLE = "+experiment=users_guide_sample"
+# the users' guide sample flown on the truth (FILTER=F, IEST=0)
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 
 # Fig. 9 / Fig. 10 times (s)
 PUBLISHED_TIMES_S = {
@@ -59,7 +64,7 @@ SINK_MAX_FPS = 6.0
 
 @pytest.fixture(scope="module")
 def sample_cfg():
-    return compose([SAMPLE])
+    return compose([*SAMPLE])
 
 
 @pytest.fixture(scope="module")
@@ -100,7 +105,7 @@ def test_touchdown_converges_with_the_time_step(sample_run, dt):
     """The contact is found within the step (gear-free sub-steps), so the dispersion does
     not hinge on dt: within 0.3 ft/s of sink and 10 ft along the runway of dt = 0.05 s."""
     x0, y0, s0 = _touchdown(sample_run)
-    x, y, s = _touchdown(fly(compose([SAMPLE, f"program.dt_s={dt}"])))
+    x, y, s = _touchdown(fly(compose([*SAMPLE, f"program.dt_s={dt}"])))
     assert abs(s - s0) < 0.3 and abs(x - x0) < 10.0 and abs(y - y0) < 1.0
 
 
@@ -119,7 +124,7 @@ def test_mls_turn_on_is_the_elevation_antenna_coverage_edge(sample_run):
     ids=["calm", "sample_wind", "sample_wind_shear", "heavy"],
 )
 def test_touchdown_box(overrides):
-    cfg = compose([SAMPLE, "program.stop_time_s=400", *overrides])
+    cfg = compose([*SAMPLE, "program.stop_time_s=400", *overrides])
     x, y, sink = _touchdown(fly(cfg))
     assert X_MIN_FT <= x <= X_MAX_FT
     assert abs(y) <= Y_MAX_FT
@@ -184,7 +189,7 @@ OFFSET_FINAL_LEG = [
 
 
 def test_offset_final_leg_captures_the_localizer_and_lands_on_the_centreline():
-    r = fly(compose([SAMPLE, *OFFSET_FINAL_LEG]))
+    r = fly(compose([*SAMPLE, *OFFSET_FINAL_LEG]))
     codes = [int(c) for c in r.event_code]
     assert Event.LOCALIZER_CAPTURE in codes
     assert codes.index(Event.LOCALIZER_CAPTURE) < codes.index(Event.LOC_ON_COURSE)
@@ -205,7 +210,7 @@ def test_path_methods_at_mls_transition_land(method):
     """Started 850 m east of the first leg, the aircraft is off the path at MLS turn-on,
     so the KPATH methods build different paths; every one lands."""
     off_path = ["aircraft.longitude_deg=-77.135", "aircraft.yaw_deg=150"]
-    r = fly(compose([SAMPLE, f"route.path_method={method}", *off_path]))
+    r = fly(compose([*SAMPLE, f"route.path_method={method}", *off_path]))
     x, y, sink = _touchdown(r)
     assert X_MIN_FT <= x <= X_MAX_FT and abs(y) <= Y_MAX_FT and sink <= SINK_MAX_FPS
 
@@ -213,7 +218,7 @@ def test_path_methods_at_mls_transition_land(method):
 def test_path_methods_differ_when_off_the_path():
     off_path = ["aircraft.longitude_deg=-77.135", "aircraft.yaw_deg=150"]
     runs = {
-        m: fly(compose([SAMPLE, f"route.path_method={m}", *off_path]))
+        m: fly(compose([*SAMPLE, f"route.path_method={m}", *off_path]))
         for m in ("zero_cross_track", "tangent", "continued_track")
     }
     y = {m: r.channel("y_true_m") for m, r in runs.items()}

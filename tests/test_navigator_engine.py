@@ -45,8 +45,8 @@ def test_history_before_turn_on_is_empty_and_after_is_filled(nav_run):
 
 def test_truth_flight_unchanged_by_the_filter():
     """Guidance reads the truth (IEST=0): running the filter must not move the aircraft."""
-    a = fly(compose([SAMPLE]))
-    b = fly(compose([SAMPLE, "program.navigator=true", INPUT_BIASES]))
+    a = fly(compose([SAMPLE, "program.navigator=false", "program.guidance_source=truth"]))
+    b = fly(compose([SAMPLE, "program.navigator=true", "program.guidance_source=truth"]))
     np.testing.assert_array_equal(a.history, b.history)
 
 
@@ -103,6 +103,6 @@ def test_guidance_from_the_estimates_lands_in_the_box(overrides):
 
 
 def test_guidance_from_the_estimates_differs_from_truth_guidance():
-    truth = fly(compose([SAMPLE, "program.navigator=true", INPUT_BIASES]))
+    truth = fly(compose([SAMPLE, "program.navigator=true", "program.guidance_source=truth"]))
     est = fly(compose(IEST1[:-1]))
     assert not np.array_equal(truth.channel("y_true_m"), est.channel("y_true_m"))

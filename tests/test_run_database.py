@@ -13,7 +13,12 @@ from finds.cli import main
 from finds.config import compose
 from finds.engine import fly
 
-SAMPLE = "+experiment=users_guide_sample"
+# the users' guide sample flown on the truth (FILTER=F, IEST=0)
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 # wall-clock and provenance columns of the catalog; everything else must repeat exactly
 VOLATILE_RUN_COLUMNS = {"wall_s", "created_at", "code_version"}
 
@@ -24,7 +29,7 @@ def _files(root):
 
 def test_same_config_and_seed_give_bit_identical_tables(tmp_path, capsys):
     root = tmp_path / "db"
-    args = ["run", SAMPLE, "wind.gust=true", f"store.root={root}"]
+    args = ["run", *SAMPLE, "wind.gust=true", f"store.root={root}"]
     assert main(args) == 0
     first = {rel: (p.read_bytes(), pq.read_table(p)) for rel, p in _files(root).items()}
     shutil.rmtree(root)
@@ -45,7 +50,7 @@ def test_another_seed_gives_other_gusts(tmp_path, capsys):
     roots = [tmp_path / "s1", tmp_path / "s2"]
     for seed, root in zip((1, 2), roots, strict=True):
         assert (
-            main(["run", SAMPLE, "wind.gust=true", f"program.seed={seed}", f"store.root={root}"])
+            main(["run", *SAMPLE, "wind.gust=true", f"program.seed={seed}", f"store.root={root}"])
             == 0
         )
     capsys.readouterr()
@@ -60,7 +65,7 @@ def test_another_seed_gives_other_gusts(tmp_path, capsys):
 
 @pytest.mark.parametrize("ntick", [1, 20, 37])
 def test_history_every_ntick_steps(ntick):
-    cfg = compose([SAMPLE, f"program.history_every={ntick}", "program.stop_time_s=30"])
+    cfg = compose([*SAMPLE, f"program.history_every={ntick}", "program.stop_time_s=30"])
     r = fly(cfg)
     dt = cfg.program.dt_s
     assert r.history_t_s[0] == 0.0
@@ -71,7 +76,7 @@ def test_history_every_ntick_steps(ntick):
 def test_history_groups_select_the_channels(tmp_path, capsys):
     root = tmp_path / "db"
     groups = "program.history_groups=[controls,body_rates]"
-    assert main(["run", SAMPLE, groups, f"store.root={root}"]) == 0
+    assert main(["run", *SAMPLE, groups, f"store.root={root}"]) == 0
     capsys.readouterr()
     rows = duckdb.sql(
         f"select distinct channel from read_parquet('{root}/history/**/*.parquet') order by 1"

@@ -28,7 +28,12 @@ from finds.sensors import kernels as sk
 from finds.sensors.model import build_suite, failure_rows, param_rows
 from finds.units import DEG
 
-SAMPLE = "+experiment=users_guide_sample"
+# the users' guide sample flown on the truth (FILTER=F, IEST=0)
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 FAMILIES = tuple(catalog.FAMILIES)
 
 # Fig. 8 Table I: (sensor, unit, noise level, upper limit, lower limit); None = N/A.
@@ -68,7 +73,7 @@ def sample_db(tmp_path_factory):
     root = tmp_path_factory.mktemp("sensors") / "db"
     # Fig. 4's default groups answer N to "Measurement ERROR histories?": add group 18
     groups = ",".join((*ProgramConfig().history_groups, "measurement_errors"))
-    assert main(["run", SAMPLE, f"store.root={root}", f"program.history_groups=[{groups}]"]) == 0
+    assert main(["run", *SAMPLE, f"store.root={root}", f"program.history_groups=[{groups}]"]) == 0
     return root
 
 
@@ -108,7 +113,7 @@ def test_sample_sensor_params_are_the_documented_streams_draws(sample_db):
     0.01 SDSF × N(0,1) from (..., "scale_factor"), and T_M is eq. (2) of SDTM × the six
     normals of ("sensor", <family>, <replica>, "misalignment"), recomputed from
     finds.streams with the run seed (docs/sensors.md, Random streams)."""
-    seed = compose([SAMPLE]).program.seed
+    seed = compose([*SAMPLE]).program.seed
     m_cols = ", ".join(f"misalignment_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
     rows = _sql(
         sample_db,
@@ -172,11 +177,11 @@ def test_sample_history_has_the_measurement_errors_of_simulated_replicas(sample_
 
 @pytest.fixture(scope="module")
 def sample_cfg():
-    return compose([SAMPLE])
+    return compose([*SAMPLE])
 
 
 def test_the_truth_flight_does_not_change_with_the_sensors(sample_cfg):
-    off = compose([SAMPLE, "failures=none", *[f"sensors.{f}.replicas=0" for f in FAMILIES]])
+    off = compose([*SAMPLE, "failures=none", *[f"sensors.{f}.replicas=0" for f in FAMILIES]])
     with_sensors, without = fly(sample_cfg), fly(off)
     np.testing.assert_array_equal(with_sensors.history, without.history)
     truth_events = [c for c in with_sensors.event_code if c != Event.FAILURE_ONSET]
@@ -338,7 +343,7 @@ def test_coverage_switches_mls_and_radar_altimeter_on(sample_cfg):
 def test_repair_raises_a_failure_end_event():
     cfg = compose(
         [
-            SAMPLE,
+            *SAMPLE,
             "failures.schedule=[{sensor: rate_gyro_q, replica: 1, mode: bias, onset_s: 50,"
             " onset_jitter_s: 0, end_s: 60}]",
         ]
@@ -347,7 +352,7 @@ def test_repair_raises_a_failure_end_event():
     onset = r.event(Event.FAILURE_ONSET)
     end = r.event(Event.FAILURE_END)
     assert onset["t_s"] == pytest.approx(50.0) and end["t_s"] == pytest.approx(60.0)
-    normal = fly(compose([SAMPLE, "failures=none"]))
+    normal = fly(compose([*SAMPLE, "failures=none"]))
     t = r.history_t_s
     diff = r.channel("rate_gyro_q_1_dps") - normal.channel("rate_gyro_q_1_dps")
     suite_bias = [p for p in r.sensors.params if p["sensor"] == "rate_gyro_q"][0]["bias"]
@@ -370,7 +375,7 @@ def test_summary_failure_magnitude_is_the_applied_level_whatever_the_seed():
     for seed in (1, 2, 3):
         cfg = compose(
             [
-                SAMPLE,
+                *SAMPLE,
                 f"program.seed={seed}",
                 "failures.schedule=[{sensor: mls_elevation, replica: 2, mode: bias,"
                 " onset_s: 75}, {sensor: rate_gyro_q, replica: 1, mode: scale_factor,"
@@ -456,7 +461,7 @@ SCHED = "failures.schedule=[{{{}}}]"
 )
 def test_bad_sensor_input_one_line_exit_2_nothing_written(tmp_path, capsys, overrides, expected):
     root = tmp_path / "db"
-    status = main(["run", SAMPLE, f"store.root={root}", *overrides])
+    status = main(["run", *SAMPLE, f"store.root={root}", *overrides])
     err = capsys.readouterr().err
     assert status == 2, err
     lines = err.strip().splitlines()
@@ -471,7 +476,7 @@ def test_sample_onset_is_eq9_from_the_documented_jitter_stream(seed):
     """Eq. (9) with IDML = 2: onset = TF + 6 s × U, U the first uniform of the stream
     ("failure", 0, "jitter") of the run seed (docs/sensors.md), whatever the seed; Fig. 8's
     80.571 s is the value U = 5.571/6 would give."""
-    cfg = compose([SAMPLE, f"program.seed={seed}"])
+    cfg = compose([*SAMPLE, f"program.seed={seed}"])
     (row,) = build_suite(cfg).failures
     u = streams.stream(seed, "failure", 0, "jitter").random()
     assert row.onset_s == 75.0 + 6.0 * u

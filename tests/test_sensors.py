@@ -24,7 +24,12 @@ from finds.sensors.validation import RAMP_KEY, schedule_problems
 from finds.store import schemas
 from finds.units import DEG, G0, KT
 
-SAMPLE = "+experiment=users_guide_sample"
+# the users' guide sample flown on the truth (FILTER=F, IEST=0)
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 DT = 0.05
 FAMILIES = tuple(catalog.FAMILIES)
 ALL_OFF = [f"sensors.{f}.replicas=0" for f in FAMILIES] + ["failures=none"]
@@ -41,7 +46,7 @@ def only(family: str, *overrides: str) -> list[str]:
     off = [o for o in ALL_OFF if not o.startswith(f"sensors.{family}.")]
     if not any(o.startswith(f"sensors.{family}.replicas=") for o in overrides):
         off.append(f"sensors.{family}.replicas=1")
-    return [SAMPLE, *off, *overrides]
+    return [*SAMPLE, *off, *overrides]
 
 
 def suite_of(*overrides: str):
@@ -438,7 +443,7 @@ def test_a_ramp_needs_a_non_zero_slope():
     """FRxx defaults to 0.0: a ramp with that slope (or an explicit level 0) would be
     scheduled, raise its onset event and change nothing. It is a config error naming the
     key and value; a non-zero slope of either sign, or a non-zero default, is fine."""
-    base = compose([SAMPLE, "failures=none"])
+    base = compose([*SAMPLE, "failures=none"])
     ramp = FailureSpec(sensor="mls_elevation", replica=2, mode="ramp", onset_s=75.0)
     zero = _with_schedule(base, replace(ramp, level=0.0))
     (problem,) = schedule_problems(zero)
@@ -468,7 +473,7 @@ def test_a_ramp_needs_a_non_zero_slope():
 
 
 def test_random_init_jitters_the_onset_within_tf_tf_plus_6():
-    base = compose([SAMPLE])
+    base = compose([*SAMPLE])
     onsets = []
     for seed in range(400):
         suite = build_suite(replace(base, program=replace(base.program, seed=seed)))
@@ -476,11 +481,11 @@ def test_random_init_jitters_the_onset_within_tf_tf_plus_6():
     onsets = np.array(onsets)
     assert onsets.min() >= 75.0 and onsets.max() <= 81.0
     assert stats.kstest((onsets - 75.0) / 6.0, "uniform").pvalue > 1e-3
-    det = compose([SAMPLE, "sensors.mls.init=deterministic"])
+    det = compose([*SAMPLE, "sensors.mls.init=deterministic"])
     assert build_suite(det).failures[0].onset_s == 75.0
     neg = compose(
         [
-            SAMPLE,
+            *SAMPLE,
             "sensors.mls.init=deterministic",
             "failures.schedule=[{sensor: mls_elevation, replica: 2, mode: bias, onset_s: -75}]",
         ]
@@ -610,9 +615,9 @@ def test_coverage_switches_measurements_off_and_on():
 
 
 def test_adding_a_replica_or_a_failure_leaves_other_streams_bit_identical():
-    two = suite_of(SAMPLE, "failures=none")
-    three = suite_of(SAMPLE, "failures=none", *[f"sensors.{f}.replicas=3" for f in FAMILIES])
-    failed = suite_of(SAMPLE)  # + the El-2 bias failure
+    two = suite_of(*SAMPLE, "failures=none")
+    three = suite_of(*SAMPLE, "failures=none", *[f"sensors.{f}.replicas=3" for f in FAMILIES])
+    failed = suite_of(*SAMPLE)  # + the El-2 bias failure
     truth = truth_history(2000, **TRUE_VALUES)
     m2, _ = simulate(two, truth, DT)
     m3, _ = simulate(three, truth, DT)
@@ -631,7 +636,7 @@ def test_adding_a_replica_or_a_failure_leaves_other_streams_bit_identical():
 
 
 def test_sense_py_func_equals_the_compiled_kernel():
-    suite = suite_of(SAMPLE)
+    suite = suite_of(*SAMPLE)
     truth = truth_history(1, **TRUE_VALUES)[0]
     out = []
     for fn in (sk.sense, sk.sense.py_func):  # numpy warns of the wrapping uint64 hash

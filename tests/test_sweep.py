@@ -25,7 +25,12 @@ from finds.store.catalog import Database
 from finds.store.ids import job_id, point_id
 from finds.store.writer import tables_to_write, write_job
 
-SAMPLE = "+experiment=users_guide_sample"
+# the users' guide sample flown on the truth (FILTER=F, IEST=0)
+SAMPLE = [
+    "+experiment=users_guide_sample",
+    "program.navigator=false",
+    "program.guidance_source=truth",
+]
 BASIC = "hydra/launcher=basic"
 
 
@@ -217,7 +222,7 @@ def test_progress_in_a_log_is_not_spammed(tmp_path):
     ],
 )
 def test_bad_sweep_fails_before_any_job(fake_engine, db_root, capsys, override, message):
-    assert main(["sweep", BASIC, SAMPLE, f"store.root={db_root}", override]) == 2
+    assert main(["sweep", BASIC, *SAMPLE, f"store.root={db_root}", override]) == 2
     assert one_error_line(capsys.readouterr().err).startswith(message)
     assert not db_root.exists()
     assert fake_engine.flown == []
@@ -227,7 +232,7 @@ def test_sweep_resume_catalog_and_ls(fake_engine, db_root, capsys):
     args = [
         "sweep",
         BASIC,
-        SAMPLE,
+        *SAMPLE,
         f"store.root={db_root}",
         "aircraft.weight_lb=80000,85000",
         "failures=none,users_guide_el2_bias",
@@ -288,7 +293,7 @@ def test_sweep_resume_catalog_and_ls(fake_engine, db_root, capsys):
 
 def test_error_runs_are_listed(fake_engine, db_root, capsys):
     fake_engine.failing = {32070: FloatingPointError("state went NaN")}
-    args = ["sweep", BASIC, SAMPLE, f"store.root={db_root}", "run.seeds=3"]
+    args = ["sweep", BASIC, *SAMPLE, f"store.root={db_root}", "run.seeds=3"]
     assert main(args) == 0
     assert "(error 1, landed 2)" in capsys.readouterr().out
     (sweep_id,) = {r["sweep_id"] for r in runs_of(db_root)}
@@ -297,7 +302,7 @@ def test_error_runs_are_listed(fake_engine, db_root, capsys):
 
 
 def test_explicit_sweep_id_and_dry_run(fake_engine, db_root, capsys):
-    base = ["sweep", BASIC, SAMPLE, f"store.root={db_root}", "store.sweep_id=mine"]
+    base = ["sweep", BASIC, *SAMPLE, f"store.root={db_root}", "store.sweep_id=mine"]
     assert main([*base, "--dry-run", "run.seeds=4"]) == 2  # options go before overrides
     capsys.readouterr()
     assert main(["sweep", "--dry-run", *base[1:], "run.seeds=4"]) == 0
@@ -313,11 +318,11 @@ def test_db_ls_without_a_database(tmp_path, capsys):
 
 
 def test_run_group_defaults():
-    assert compose([SAMPLE]).run == RunConfig(seeds=1, comparative=True, batch_size=0, batch=0)
+    assert compose([*SAMPLE]).run == RunConfig(seeds=1, comparative=True, batch_size=0, batch=0)
 
 
 def test_single_runs_have_their_run_id_as_job_id(fake_engine, db_root, capsys):
-    assert main(["run", SAMPLE, f"store.root={db_root}"]) == 0
+    assert main(["run", *SAMPLE, f"store.root={db_root}"]) == 0
     capsys.readouterr()
     (row,) = runs_of(db_root)
     assert row["job_id"] == row["run_id"] and row["error"] is None
@@ -327,7 +332,7 @@ def test_single_runs_have_their_run_id_as_job_id(fake_engine, db_root, capsys):
 
 def test_sweep_into_a_filesystem_uri(fake_engine, tmp_path, capsys):
     uri = f"file://{tmp_path}/db"
-    args = ["sweep", BASIC, SAMPLE, f"store.root={uri}", "run.seeds=3", "run.batch_size=2"]
+    args = ["sweep", BASIC, *SAMPLE, f"store.root={uri}", "run.seeds=3", "run.batch_size=2"]
     assert main(args) == 0
     assert "3/3 runs in the database" in capsys.readouterr().out
     assert len(runs_of(uri)) == 3

@@ -7,11 +7,11 @@ defaults:
   - override /navigator: users_guide_sample    # FILTIN
 
 program:
-  # PROGCN. Fig. 7 has FILTER=T and IEST=1 (run the navigator, guide on its estimates).
-  # Neither the navigator nor estimate-driven guidance exists yet; these two switch on
-  # (navigator: true, guidance_source: estimate) when the navigator lands.
-  navigator: false
-  guidance_source: truth
+  # PROGCN. Fig. 7 has FILTER=T and IEST=1: the navigator runs (with its detectors) and
+  # guidance flies on its estimates. program.navigator=false program.guidance_source=truth
+  # flies the sample on the truth.
+  navigator: true
+  guidance_source: estimate
   stop_time_s: 300.0        # TSTOP
   # PRNTPL
   cpu_check: true           # CPUCHK=T

@@ -668,17 +668,26 @@ def _detect(
     t, dt, first, meas, valid, healthy, ch_type, ch_rep, active_input, input_comp, nav_prm, det_prm,
     det_sig, yhat, residual, residual_var, n_used, bias_of_meas, xh, bh, Pb, V, bias_type, bias_var,
     u_now, ws, wsV, gain_x, gain_b, sigma2, dstate, wring, wcount, whead, pring, iring, icount,
-    ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, u_avg, u_ema, window_ticks, out, n_ev, obs,
-    ev_t, ev_code, ev_ints, ev_f,
+    ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, sig_use, u_avg, u_ema, window_ticks, out,
+    n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
 ):  # fmt: skip
     """The signature detectors after the filter's update: the failure signatures' step,
     then the decision on the inputs and on single output replicas (not with the baseline)."""
     if nav_prm[ns.N_GATE] > 0.0:
         return n_ev
+    # the signatures in use: the inputs when their detectors run, an output type seen by a
+    # single replica (replicated outputs are watched by their parity)
+    inputs_on = nav_prm[ns.N_DET_INPUTS] > 0.5
+    for h in range(14):
+        sig_use[h] = inputs_on if h < 6 else n_used[h - 6] == 1
+        if not sig_use[h]:
+            for sl in range(sig_age.shape[1]):
+                sig_age[h, sl] = -1
     if sig_tick[0] % window_ticks == 0:
         dt_mod.signature_restart(
-            (sig_tick[0] // window_ticks) % sig_dx.shape[1], sig_dx, sig_db, sig_acc, sig_age
-        )
+            (sig_tick[0] // window_ticks) % sig_dx.shape[1], sig_use, sig_dx, sig_db, sig_acc,
+            sig_age,
+        )  # fmt: skip
     sig_tick[0] += 1
     if not first:
         dt_mod.signature_step(
@@ -957,6 +966,7 @@ def _fly_kernel(
     sig_acc = np.zeros((14, n_slots, 2))
     sig_age = -np.ones((14, n_slots), dtype=np.int64)
     sig_tick = np.zeros(1, dtype=np.int64)
+    sig_use = np.zeros(14, dtype=np.bool_)
     gain_x = np.zeros((8, NF_NAV))
     gain_b = np.zeros((8, nb))
     input_comp = np.zeros(6)
@@ -1497,8 +1507,8 @@ def _fly_kernel(
                     input_comp, nav_prm, det_prm, det_sig, yhat, residual, residual_var, n_used,
                     nav_bias_of_meas, xh, bh, Pb, Vn, nav_bias_type, nav_bias_var, u_now, nav_ws,
                     nav_wsV, gain_x, gain_b, sigma2, dstate, wring, wcount, whead, pring, iring,
-                    icount, ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, u_avg, u_ema,
-                    window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                    icount, ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, sig_use, u_avg,
+                    u_ema, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
                 )  # fmt: skip
             if code > 0:
                 n_ev = _emit(n_ev, t, _EV_DIVERGENT, code, obs, ev_t, ev_code, ev_ints, ev_f)

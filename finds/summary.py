@@ -22,6 +22,7 @@ from finds.channels import CH
 from finds.config import FindsConfig, flat_items
 from finds.events import DESCRIPTORS, EVENT_NAMES, Event
 from finds.result import RunResult
+from finds.sensors.catalog import BY_NAME
 from finds.store.schemas import failure_mode, sensor_name, touchdown
 from finds.units import FT, KT
 
@@ -107,12 +108,22 @@ def time_line(result: RunResult, *, debug: bool = False) -> list[str]:
         detail, sensor_type, replica = (int(v) for v in result.event_ints[i])
         text = f"  {result.event_t_s[i]:8.2f}  {code:4d}  {EVENT_NAMES[code]}"
         about = []
-        sensor = sensor_name(sensor_type)
+        sensor = sensor_name(sensor_type) if code != Event.FILTER_DETECTOR_TURN_ON else None
+        if code == Event.FILTER_DETECTOR_TURN_ON:
+            # Table 5's I.D. 1-3
+            about.append(f"ICNTRL={detail}, IIMUF={sensor_type}, IRSDF={replica}")
         if sensor is not None:
             about.append(sensor + (f" #{replica}" if replica > 0 else ""))
         mode = failure_mode(code, detail)
         if mode is not None:
             about.append(mode)
+        if code in (Event.SINGULAR_DETECTION, Event.MULTIPLE_DETECTION, Event.SENSOR_HEALED):
+            level = result.event_floats[i][DESCRIPTORS.index("failure_level")]
+            level_sd = result.event_floats[i][DESCRIPTORS.index("failure_level_sd")]
+            if not math.isnan(level):
+                unit = BY_NAME[sensor].unit if sensor in BY_NAME else ""
+                sd = "" if math.isnan(level_sd) else f" ± {level_sd:.3g}"
+                about.append(f"estimated level {level:.4g}{sd} {unit}".rstrip())
         if code == Event.TOUCHDOWN:
             about.append(_dispersion_inline(result.event_floats[i]))
         elif code == Event.CAT_II_DH:

@@ -109,9 +109,14 @@ def _glr_scan(ring: np.ndarray, count: int, head: int, n_window: int, a: float, 
 
 
 @njit(cache=True)
-def signature_restart(slot: int, sig_dx, sig_db, sig_acc, sig_age) -> None:
-    """Start every hypothesis' signature of onset slot ``slot`` afresh (a window boundary)."""
+def signature_restart(slot: int, use, sig_dx, sig_db, sig_acc, sig_age) -> None:
+    """Start the signature of onset slot ``slot`` afresh (a window boundary) for every
+    hypothesis in use; the others stay inactive."""
     for h in range(sig_dx.shape[0]):
+        if not use[h]:
+            for sl in range(sig_age.shape[1]):
+                sig_age[h, sl] = -1
+            continue
         for i in range(sig_dx.shape[2]):
             sig_dx[h, slot, i] = 0.0
         for j in range(sig_db.shape[2]):

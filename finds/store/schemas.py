@@ -363,7 +363,11 @@ def events_table(cfg: FindsConfig, result: RunResult, ids: RunIds) -> pa.Table:
     codes = np.asarray(result.event_code, dtype=np.int64).reshape(n)
     ints = np.asarray(result.event_ints, dtype=np.int64).reshape(n, 3)
     floats = np.asarray(result.event_floats, dtype=np.float64).reshape(n, len(DESCRIPTORS))
-    replicas = ints[:, 2]
+    # event 4 (filter-detector turn-on) carries Table 5's I.D. 1-3 = ICNTRL, IIMUF, IRSDF in
+    # its integer descriptors: ICNTRL is its detail; it names no sensor
+    about_sensor = codes != int(Event.FILTER_DETECTOR_TURN_ON)
+    replicas = np.where(about_sensor, ints[:, 2], 0)
+    sensor_types = np.where(about_sensor, ints[:, 1], 0)
     columns: dict[str, pa.Array] = {
         "run_id": _repeat(ids.run_id, n),
         "sweep_id": _repeat(ids.sweep_id, n),
@@ -371,7 +375,7 @@ def events_table(cfg: FindsConfig, result: RunResult, ids: RunIds) -> pa.Table:
         "code": pa.array(codes.astype(np.int16), pa.int16()),
         "name": pa.array([EVENT_NAMES[int(c)] for c in codes], pa.string()),
         "detail": pa.array(ints[:, 0].astype(np.int32), pa.int32()),
-        "sensor": pa.array([sensor_name(int(s)) for s in ints[:, 1]], pa.string()),
+        "sensor": pa.array([sensor_name(int(s)) for s in sensor_types], pa.string()),
         "replica": pa.array(replicas.astype(np.int16), pa.int16(), mask=replicas == 0),
         "failure_mode": pa.array(
             [failure_mode(int(c), int(d)) for c, d in zip(codes, ints[:, 0], strict=True)],

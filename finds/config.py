@@ -368,6 +368,9 @@ class NavigatorConfig:
     # the input (accelerometer, rate-gyro) detectors read the filter's innovations; they
     # need a filter whose error model covers the triads' errors (docs/detection.md)
     detect_inputs: bool = False
+    # the simultaneous dual MLS failure hypotheses (PRIORJ, event 16): they read the
+    # filter's MLS innovations; off by default (docs/detection.md gives their limits)
+    simultaneous_mls: bool = False
     window_s: float = 1.0  # WINDOW: decision window
     # KMXEWH: detector estimation windows in WINDOWs (Table 1 order: 6 inputs, 8 outputs)
     estimation_windows: tuple[int, ...] = (3,) * 6 + (1,) * 8

@@ -173,6 +173,7 @@ _NAV_STATE_OUT = np.array([1.0] * 6 + [1.0 / DEG] * 3 + [1.0] * 2)
 _NAV_TYPE_OUT = np.array([1.0] * 3 + [1.0 / DEG] * 5 + [1.0, 1.0] + [1.0 / DEG] * 3 + [1.0])
 _EV_FILTER_ON = int(Event.FILTER_DETECTOR_TURN_ON)
 _EV_SINGULAR_DETECTION = int(Event.SINGULAR_DETECTION)
+_EV_MULTIPLE_DETECTION = int(Event.MULTIPLE_DETECTION)
 _EV_FILTER_COLLAPSED = int(Event.FILTER_COLLAPSED)
 _EV_SENSOR_HEALED = int(Event.SENSOR_HEALED)
 _EV_FILTER_EXPANDED = int(Event.FILTER_EXPANDED)
@@ -534,7 +535,26 @@ def _apply_detection(
     icount[h] = 0
     obs[_DESC_FAILURE_LEVEL] = nu * _NAV_TYPE_OUT[h]
     obs[_DESC_FAILURE_LEVEL_SD] = out[3] * _NAV_TYPE_OUT[h]
-    if out[0] == 1.0:
+    if out[0] == 3.0:
+        # a simultaneous failure: every replica of the MLS type leaves the filter
+        for k in range(ch_type.shape[0]):
+            if ch_type[k] == st:
+                healthy[k] = False
+        for sl2 in range(sig_age.shape[1]):
+            sig_age[h, sl2] = -1
+        sl = int(out[4])
+        if sl >= 0:
+            for i in range(xh.shape[0]):
+                xh[i] -= nu * sig_dx[h, sl, i]
+            for j in range(bh.shape[0]):
+                bh[j] -= nu * sig_db[h, sl, j]
+        n_ev = _emit_sensor(
+            n_ev, t, _EV_MULTIPLE_DETECTION, 0, st, 0, obs, ev_t, ev_code, ev_ints, ev_f
+        )
+        n_ev = _emit_sensor(
+            n_ev, t, _EV_FILTER_COLLAPSED, 0, st, 0, obs, ev_t, ev_code, ev_ints, ev_f
+        )
+    elif out[0] == 1.0:
         healthy[c] = False
         sl = int(out[4])
         if sl >= 0:
@@ -679,7 +699,9 @@ def _detect(
     # single replica (replicated outputs are watched by their parity)
     inputs_on = nav_prm[ns.N_DET_INPUTS] > 0.5
     for h in range(14):
-        sig_use[h] = inputs_on if h < 6 else n_used[h - 6] == 1
+        sig_use[h] = (
+            inputs_on if h < 6 else (n_used[h - 6] == 1 or (6 <= h <= 8 and n_used[h - 6] >= 2))
+        )
         if not sig_use[h]:
             for sl in range(sig_age.shape[1]):
                 sig_age[h, sl] = -1

@@ -135,3 +135,26 @@ def test_icntrl_1_runs_the_filter_without_detectors(sample):
     assert _detections(r) == []
     i = [int(c) for c in r.event_code].index(Event.FILTER_DETECTOR_TURN_ON)
     assert int(r.event_ints[i, 0]) == 1
+
+
+def test_simultaneous_mls_failure_is_declared_for_the_type():
+    """Both elevation replicas fail together: the parity cannot see it, the PRIORJ
+    hypothesis on the filter's innovations declares the type (event 16, replica 0)."""
+    both = (
+        "+failures.schedule=["
+        "{sensor: mls_elevation, replica: 1, mode: bias, onset_s: 120, onset_jitter_s: 0},"
+        "{sensor: mls_elevation, replica: 2, mode: bias, onset_s: 120, onset_jitter_s: 0}]"
+    )
+    r = fly(compose([*SAMPLE, "failures=none", "navigator.simultaneous_mls=true", both]))
+    dets = [
+        (float(t), int(c), int(i[1]), int(i[2]))
+        for t, c, i in zip(r.event_t_s, r.event_code, r.event_ints, strict=True)
+        if c in (Event.SINGULAR_DETECTION, Event.MULTIPLE_DETECTION)
+    ]
+    assert len(dets) == 1, dets
+    t, code, sensor_type, replica = dets[0]
+    assert (code, sensor_type, replica) == (Event.MULTIPLE_DETECTION, 8, 0)
+    assert 0.0 <= t - 120.0 <= 1.0
+    # without the hypotheses the common failure goes unseen
+    off = fly(compose([*SAMPLE, "failures=none", both]))
+    assert _detections(off) == []

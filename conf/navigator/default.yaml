@@ -18,6 +18,7 @@ detectors: true                # ICNTRL=0: detectors run with the filter (false:
 detector: glr                  # glr (FINDS' bank) | innovation_gate (the PX4/ArduPilot baseline)
 gate_sigmas: 5.0               # the baseline's innovation gate (σ)
 detect_inputs: false           # accelerometer and rate-gyro detectors (need navigator=matched)
+simultaneous_mls: false        # the PRIORJ hypotheses (docs/detection.md: their limits)
 window_s: 1.0                  # WINDOW: decision window (s)
 estimation_windows: [3, 3, 3, 3, 3, 3, 1, 1, 1, 1, 1, 1, 1, 1]   # KMXEWH (WINDOWs)
 healing_windows: 3             # KMXHLR (WINDOWs)

@@ -133,11 +133,11 @@ def signature_step(
 ) -> None:  # fmt: skip
     """Propagate every active failure signature through this tick's filter step.
 
-    Hypothesis h < 6: a unit bias on the active input h; h ≥ 6: a unit bias on one replica
-    of output h − 6 (the average moves by 1/n). Δx̂, Δb̂ are the estimate's response:
-    Δx̂ ← Φ Δx̂ + B_d Δb̂ (+ G_h dt for an input), then for each scalar update i the
-    innovation's signature g = D − H_i Δx̂ − Δb̂_own and Δx̂ += K_x g, Δb̂ += K_b g. The
-    accumulators are Σ g r/s and Σ g²/s.
+    Hypothesis h < 6: a unit bias on the active input h; h ≥ 6: a unit shift of output
+    h − 6's average (a single replica's failure, or all replicas' at once). Δx̂, Δb̂ are the
+    estimate's response: Δx̂ ← Φ Δx̂ + B_d Δb̂ (+ G_h dt for an input), then for each
+    scalar update i the innovation's signature g = D − H_i Δx̂ − Δb̂_own and
+    Δx̂ += K_x g, Δb̂ += K_b g. The accumulators are Σ g r/s and Σ g²/s.
     """
     nf = Phi.shape[0]
     nb = Bd.shape[1]
@@ -159,7 +159,7 @@ def signature_step(
             for i in range(8):
                 if not math.isfinite(residual[i]) or residual_var[i] <= 0.0:
                     continue
-                g = 1.0 / n_used[i] if (h >= 6 and i == h - 6 and n_used[i] > 0) else 0.0
+                g = 1.0 if (h >= 6 and i == h - 6) else 0.0
                 for k in range(nf):
                     g -= H[i, k] * dx[k]
                 jb = bias_of_meas[i]
@@ -280,7 +280,8 @@ def detect_tick(
     Per sensor type (Table 1 index t = 1..14, row t − 1): ``sigma2`` one replica's noise
     variance, ``gm_a`` its Gauss-Markov factor (0: white), ``det_prm`` (window ticks,
     threshold λ, BTHRSH, FTHRSH, healing ticks) in SI. ``out`` receives at most one action:
-    (kind, channel, ν̂, σ_ν, signature slot or −1) with kind 1 = isolated, 2 = healed;
+    (kind, channel, ν̂, σ_ν, signature slot or −1) with kind 1 = isolated, 2 = healed,
+    3 = every replica of the channel's MLS type isolated (a simultaneous failure, PRIORJ);
     returns the number of actions (0 or 1): one change per tick.
     """
     n_ch = meas.shape[0]
@@ -366,6 +367,21 @@ def detect_tick(
                         out[3] = sd
                         out[4] = sl
                         n_out = 1
+        elif phase == 2 and 7 <= t_m <= 9 and n >= 2:
+            # a simultaneous failure of every MLS replica of this type moves the average
+            # and not the parity: the type's signature against PRIORJ
+            lam, nu, sd, sl = _best_signature(m, max_age, sig_acc, sig_age)
+            if lam - det_prm[m, 5] > best_score and not healing:
+                for c in range(n_ch):
+                    if ch_type[c] == t_m and valid[c] and healthy[c]:
+                        best_score = lam - det_prm[m, 5]
+                        out[0] = 3.0
+                        out[1] = c
+                        out[2] = nu
+                        out[3] = sd
+                        out[4] = sl
+                        n_out = 1
+                        break
         if not pre or t_m <= 6:
             continue
         best_c = -1

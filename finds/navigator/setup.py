@@ -197,16 +197,21 @@ def navigator_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, np.ndarr
 
 def detector_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, float]:
     """(per sensor type (Table 1 row t − 1) the detector row (window ticks, λ threshold,
-    BTHRSH, FTHRSH, healing ticks) in SI; per type one replica's noise variance (row 0; the
-    airspeed's relative to the speed when its noise is multiplicative, flagged negative)
-    and Gauss-Markov factor (row 1, 0 for white noise); 1 if the detectors run).
+    BTHRSH, FTHRSH, healing ticks, λ threshold of a simultaneous MLS failure) in SI; per
+    type one replica's noise variance (row 0; the airspeed's relative to the speed when its
+    noise is multiplicative, flagged negative), Gauss-Markov factor (row 1, 0 for white
+    noise), and for the inputs misalignment and scale-factor σ (rows 2-3); 1 if the
+    detectors run).
 
     The threshold is the Bayes decision against "no failure" with prior P = PRIORI:
     λ/2 > ln((1 − P)/P)."""
     nav, s, dt = cfg.navigator, cfg.sensors, cfg.program.dt_s
-    det = np.zeros((14, 5))
+    det = np.zeros((14, 6))
     for m in range(14):
         p = nav.failure_prior[m]
+        # column 5: the simultaneous-failure threshold of the MLS types (PRIORJ)
+        pj = nav.dual_failure_prior[m - 6] if 6 <= m <= 8 and nav.simultaneous_mls else 0.0
+        det[m, 5] = 2.0 * math.log((1.0 - pj) / pj) if pj > 0.0 else math.inf
         det[m, 0] = max(1, round(nav.estimation_windows[m] * nav.window_s / dt))
         det[m, 1] = 2.0 * math.log((1.0 - p) / p)
         det[m, 2] = nav.bias_threshold[m] * TYPE_TO_SI[m]

@@ -512,6 +512,18 @@ def _navigator_correct(
 
 
 @njit(cache=True)
+def _remove_failure_effect(nu, sl, h, xh, bh, sig_dx, sig_db):
+    """The estimate less the failure's effect so far: ν̂ times hypothesis h's signature of
+    onset slot ``sl`` (none when the decision had no signature, sl < 0)."""
+    if sl < 0:
+        return
+    for i in range(xh.shape[0]):
+        xh[i] -= nu * sig_dx[h, sl, i]
+    for j in range(bh.shape[0]):
+        bh[j] -= nu * sig_db[h, sl, j]
+
+
+@njit(cache=True)
 def _apply_detection(
     t, out, healthy, valid, ch_type, ch_rep, active_input, input_comp, xh, bh, Pb, V,
     bias_type, bias_var, u_now, dstate, wcount, icount, sig_dx, sig_db, sig_age, n_ev, obs,
@@ -542,12 +554,7 @@ def _apply_detection(
                 healthy[k] = False
         for sl2 in range(sig_age.shape[1]):
             sig_age[h, sl2] = -1
-        sl = int(out[4])
-        if sl >= 0:
-            for i in range(xh.shape[0]):
-                xh[i] -= nu * sig_dx[h, sl, i]
-            for j in range(bh.shape[0]):
-                bh[j] -= nu * sig_db[h, sl, j]
+        _remove_failure_effect(nu, int(out[4]), h, xh, bh, sig_dx, sig_db)
         n_ev = _emit_sensor(
             n_ev, t, _EV_MULTIPLE_DETECTION, 0, st, 0, obs, ev_t, ev_code, ev_ints, ev_f
         )
@@ -556,13 +563,7 @@ def _apply_detection(
         )
     elif out[0] == 1.0:
         healthy[c] = False
-        sl = int(out[4])
-        if sl >= 0:
-            # the estimate less the failure's effect so far
-            for i in range(xh.shape[0]):
-                xh[i] -= nu * sig_dx[h, sl, i]
-            for j in range(bh.shape[0]):
-                bh[j] -= nu * sig_db[h, sl, j]
+        _remove_failure_effect(nu, int(out[4]), h, xh, bh, sig_dx, sig_db)
         if st <= 6 and ch_rep[c] == active_input[h]:
             standby = -1
             for k in range(ch_type.shape[0]):

@@ -368,6 +368,9 @@ class NavigatorConfig:
     # the input (accelerometer, rate-gyro) detectors read the filter's innovations; they
     # need a filter whose error model covers the triads' errors (docs/detection.md)
     detect_inputs: bool = False
+    # replicas of each type the filter and the detectors use; 2 reproduces FINDS 3.0, 3 is
+    # what the sensor suite can carry
+    max_redundancy: int = 3
     # the simultaneous dual MLS failure hypotheses (PRIORJ, event 16): they read the
     # filter's MLS innovations; off by default (docs/detection.md gives their limits)
     simultaneous_mls: bool = False
@@ -1002,6 +1005,7 @@ RULES: dict[str, Callable[[Any], str | None]] = {
     "navigator.window_s": _range(0.0, 10.0, lo_open=True),
     "navigator.detector": _one_of(("glr", "innovation_gate")),
     "navigator.gate_sigmas": _range(1.0, 100.0),
+    "navigator.max_redundancy": _range(1, 3),
     "navigator.estimation_windows": _range(1, 20),
     "navigator.healing_windows": _range(1, 60),
     "navigator.failure_prior": _range(0.0, 1.0, lo_open=True, hi_open=True),

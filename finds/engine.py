@@ -975,6 +975,8 @@ def _fly_kernel(
     truth_nav = np.zeros(NX_NAV)
     healthy = np.ones(n_ch, dtype=np.bool_)
     nav_valid = np.zeros(n_ch, dtype=np.bool_)
+    det_valid = np.zeros(n_ch, dtype=np.bool_)
+    max_redundancy = int(nav_prm[ns.N_MAX_REDUNDANCY])
     # the output detectors (finds.navigator.detect)
     det_run = nav_prm[ns.N_DET_ON] > 0.5
     window_ticks = max(1, int(round(nav_prm[ns.N_WINDOW] / dt)))
@@ -1481,8 +1483,11 @@ def _fly_kernel(
             truth_nav[10] = wind[1]
             # an output at its stop limit (eq. 8) says only "beyond": the filter skips it
             # (the airspeed sits at SLIMAS' 100 kt floor in the rollout)
+            # and replicas beyond navigator.max_redundancy are not the navigator's
             for c in range(n_ch):
-                nav_valid[c] = valid[c]
+                used = ch_rep[c] <= max_redundancy
+                det_valid[c] = valid[c] and used
+                nav_valid[c] = det_valid[c]
                 limited = ch_type[c] >= 7 and ch_i[c, sk.CI_LIMITER] == 1
                 if limited and (meas[c] <= ch_f[c, sk.CF_LO] or meas[c] >= ch_f[c, sk.CF_HI]):
                     nav_valid[c] = False
@@ -1490,7 +1495,7 @@ def _fly_kernel(
             if det_run and not on_ground and nav_on:
                 # the inputs' gross failures, before they enter the propagation
                 n_ev = _screen(
-                    0, t, dt, meas, valid, nav_valid, healthy, ch_type, ch_rep, active_input,
+                    0, t, dt, meas, det_valid, nav_valid, healthy, ch_type, ch_rep, active_input,
                     input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used, u_now, u_prev,
                     yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, r_var, xh, Pb, Vn,
                     nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
@@ -1508,13 +1513,13 @@ def _fly_kernel(
             if code == 0:
                 if detecting and not first_nav:
                     n_ev = _screen(
-                        1, t, dt, meas, valid, nav_valid, healthy, ch_type, ch_rep, active_input,
-                        input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used, u_now,
-                        u_prev, yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, r_var, xh,
-                        Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead,
-                        pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg,
-                        u_ema, gate_count, window_ticks, det_out, n_ev, obs, ev_t, ev_code,
-                        ev_ints, ev_f,
+                        1, t, dt, meas, det_valid, nav_valid, healthy, ch_type, ch_rep,
+                        active_input, input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used,
+                        u_now, u_prev, yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre,
+                        r_var, xh, Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring,
+                        wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc,
+                        sig_age, u_avg, u_ema, gate_count, window_ticks, det_out, n_ev, obs, ev_t,
+                        ev_code, ev_ints, ev_f,
                     )  # fmt: skip
                 code = _navigator_correct(
                     first_nav, truth_nav, xh, Pt, Vn, bh, Pb, nav_bias_type, u_mid, u_now,

@@ -158,3 +158,18 @@ def test_simultaneous_mls_failure_is_declared_for_the_type():
     # without the hypotheses the common failure goes unseen
     off = fly(compose([*SAMPLE, "failures=none", both]))
     assert _detections(off) == []
+
+
+def test_max_redundancy_2_ignores_the_third_replica():
+    """navigator.max_redundancy=2 (FINDS 3.0): a failure of replica 3 is simulated but
+    neither averaged nor watched; with 3 it is detected."""
+    fail3 = (
+        "+failures.schedule=[{sensor: airspeed, replica: 3, mode: bias, onset_s: 120,"
+        " onset_jitter_s: 0}]"
+    )
+    base = [*SAMPLE, "failures=none", "sensors.airspeed.replicas=3", fail3]
+    two = fly(compose([*base, "navigator.max_redundancy=2"]))
+    assert _detections(two) == []
+    assert two.status == "landed"
+    three = fly(compose(base))
+    assert [(d[1], d[2]) for d in _detections(three)] == [(10, 3)]

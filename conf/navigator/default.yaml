@@ -19,6 +19,7 @@ detector: glr                  # glr (FINDS' bank) | innovation_gate (the PX4/Ar
 gate_sigmas: 5.0               # the baseline's innovation gate (σ)
 detect_inputs: false           # accelerometer and rate-gyro detectors (need navigator=matched)
 simultaneous_mls: false        # the PRIORJ hypotheses (docs/detection.md: their limits)
+max_redundancy: 3              # replicas per type the navigator uses (2: FINDS 3.0)
 window_s: 1.0                  # WINDOW: decision window (s)
 estimation_windows: [3, 3, 3, 3, 3, 3, 1, 1, 1, 1, 1, 1, 1, 1]   # KMXEWH (WINDOWs)
 healing_windows: 3             # KMXHLR (WINDOWs)

@@ -53,7 +53,8 @@ N_DET_ON = 52  # 1: the failure detectors run (ICNTRL = 0)
 N_WINDOW = 53  # WINDOW (s)
 N_DET_INPUTS = 54  # 1: the input detectors run
 N_GATE = 55  # the baseline's innovation gate (σ); 0: the likelihood-ratio bank
-N_NAV_PRM = 56
+N_MAX_REDUNDANCY = 56  # replicas of a type the filter and detectors use (1..3)
+N_NAV_PRM = 57
 MLS_WHITE_FLOOR = 1e-4  # white measurement variance of correlated MLS, in units of σ²
 
 # Table 1 sensor type of each filter measurement (az, el, rng, IAS, φ, θ, ψ, RA)
@@ -168,6 +169,7 @@ def navigator_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, np.ndarr
     p[N_WINDOW] = nav.window_s
     p[N_DET_INPUTS] = 1.0 if nav.detect_inputs else 0.0
     p[N_GATE] = nav.gate_sigmas if nav.detector == "innovation_gate" else 0.0
+    p[N_MAX_REDUNDANCY] = nav.max_redundancy
     p[N_POSBND] = nav.position_bound_m
     p[N_VELBND] = nav.velocity_bound_mps
     p[N_ANGBND] = nav.angle_bound_deg * DEG

@@ -636,7 +636,7 @@ def _screen(
             v_pre[i] = residual_var[i]  # the last innovation variance the filter had
         if z_valid[i] and math.isfinite(v_pre[i]) and v_pre[i] > 0.0:
             r = z[i] - yhat[i]
-            if i in (0, 1, 4, 5, 6):
+            if nk.ANGLE[i]:
                 r = nk.wrap(r)
             if bias_of_meas[i] >= 0:
                 r -= bh[bias_of_meas[i]]
@@ -648,26 +648,14 @@ def _screen(
             meas, det_valid, healthy, ch_type, ch_rep, yhat, r_pre, v_pre, z_valid,
             nav_prm[ns.N_GATE], window_ticks, gate_count, out,
         )  # fmt: skip
-        if n_act > 0:
-            n_ev = _apply_detection(
-                t, out, healthy, valid, ch_type, ch_rep, active_input, input_comp, xh, bh, Pb,
-                V, bias_type, bias_var, u_now, dstate, wcount, icount, sig_dx, sig_db, sig_age,
-                n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
-            )  # fmt: skip
-            nk.gather(
-                meas, valid, healthy, ch_type, ch_rep, active_input, u_now, z, z_valid, n_used
-            )
-            for i in range(6):
-                u_now[i] -= input_comp[i]
-            _measurement_setup(z_valid, z, n_used, yhat, nav_prm, r_var)
-        return n_ev
-    _detector_sigma2(det_sig, yhat, sigma2)
-    n_act = dt_mod.detect_tick(
-        t, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1],
-        r_pre, v_pre, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
-        sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, phase, det_sig[2],
-        det_sig[3], u_avg, u_ema, dt, out,
-    )  # fmt: skip
+    else:
+        _detector_sigma2(det_sig, yhat, sigma2)
+        n_act = dt_mod.detect_tick(
+            t, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, sigma2,
+            det_sig[1], r_pre, v_pre, det_prm, dstate, wring, wcount, whead, pring, iring,
+            icount, ihead, sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5,
+            phase, det_sig[2], det_sig[3], u_avg, u_ema, dt, out,
+        )  # fmt: skip
     if n_act == 0:
         return n_ev
     n_ev = _apply_detection(
@@ -675,7 +663,7 @@ def _screen(
         bias_type, bias_var, u_now, dstate, wcount, icount, sig_dx, sig_db, sig_age, n_ev, obs,
         ev_t, ev_code, ev_ints, ev_f,
     )  # fmt: skip
-    # this tick's averages without (or with) the replica
+    # this tick's inputs and averages without (or with) the replica
     nk.gather(meas, valid, healthy, ch_type, ch_rep, active_input, u_now, z, z_valid, n_used)
     for i in range(6):
         u_now[i] -= input_comp[i]

@@ -48,6 +48,8 @@ import math
 import numpy as np
 from numba import njit
 
+from finds.navigator.kernels import ANGLE
+
 ISOLATION_Z = 3.0
 OFFSET_TIME_S = 30.0  # time constant of the parity offsets' running mean
 WARM_UP_S = 2.0  # the offsets' first estimate, before any decision
@@ -60,18 +62,24 @@ GROSS_OFFSET_S = 2.0  # running-mean time of the input parity offsets (gross fai
     D_OFFSET_N,  # samples in the offset so far
     D_PREV,  # previous parity − offset (for whitening)
     D_HAS_PREV,  # 1 when D_PREV holds a sample
-    D_LAMBDA,  # the last max λ
-    D_NU,  # its ν̂
-    D_NU_SD,  # its σ of ν̂
-    D_THETA,  # its onset (ring index age, ticks back)
     D_HEAL_SUM,  # healing window: Σ (p − o)
     D_HEAL_N,  # samples in the healing window
     D_HEAL_SQ,  # healing window: Σ (p − o)²
-) = range(11)
-N_DSTATE = 11
+) = range(7)
+N_DSTATE = 7
 
 # per-channel integer layout of the rings: w (whitened parity), p (raw parity − offset)
 # type-level rings of the averaged innovation: r/s and 1/s
+
+
+@njit(cache=True)
+def _decide(out: np.ndarray, kind: float, c: int, nu: float, sd: float, slot: float) -> None:
+    """Write a decision: (kind, channel, ν̂, σ_ν, signature slot or −1)."""
+    out[0] = kind
+    out[1] = c
+    out[2] = nu
+    out[3] = sd
+    out[4] = slot
 
 
 @njit(cache=True)
@@ -332,11 +340,7 @@ def detect_tick(
                 )  # fmt: skip
                 if sc > best_score and not healing:
                     best_score = sc
-                    out[0] = 1.0
-                    out[1] = c_f
-                    out[2] = nu_f
-                    out[3] = sd_f
-                    out[4] = -1.0
+                    _decide(out, 1.0, c_f, nu_f, sd_f, -1.0)
                     n_out = 1
             continue
         a = gm_a[m]
@@ -361,11 +365,7 @@ def detect_tick(
                     is_active = t_m > 6 or ch_rep[c] == active_input[m]
                     if ch_type[c] == t_m and valid[c] and healthy[c] and is_active:
                         best_score = lam - thr
-                        out[0] = 1.0
-                        out[1] = c
-                        out[2] = nu
-                        out[3] = sd
-                        out[4] = sl
+                        _decide(out, 1.0, c, nu, sd, sl)
                         n_out = 1
         elif phase == 2 and 7 <= t_m <= 9 and n >= 2:
             # a simultaneous failure of every MLS replica of this type moves the average
@@ -375,11 +375,7 @@ def detect_tick(
                 for c in range(n_ch):
                     if ch_type[c] == t_m and valid[c] and healthy[c]:
                         best_score = lam - det_prm[m, 5]
-                        out[0] = 3.0
-                        out[1] = c
-                        out[2] = nu
-                        out[3] = sd
-                        out[4] = sl
+                        _decide(out, 3.0, c, nu, sd, sl)
                         n_out = 1
                         break
         if not pre or t_m <= 6:
@@ -437,11 +433,7 @@ def detect_tick(
                     small = abs(level) < 0.5 * (det_prm[m, 2] + det_prm[m, 3])
                     if small and normal and not healing:
                         healing = True
-                        out[0] = 2.0
-                        out[1] = c
-                        out[2] = level
-                        out[3] = math.sqrt(var_p / det_prm[m, 4])
-                        out[4] = -1.0
+                        _decide(out, 2.0, c, level, math.sqrt(var_p / det_prm[m, 4]), -1.0)
                         n_out = 1
                 continue
             w = e - a * st[D_PREV] if st[D_HAS_PREV] > 0.5 else e
@@ -451,10 +443,6 @@ def detect_tick(
             _ring_push(wring, wcount, whead, c, w)
             pring[c, whead[c]] = e
             lam, nu, sd, age = _glr_scan(wring[c], wcount[c], whead[c], n_win, a, q)
-            st[D_LAMBDA] = lam
-            st[D_NU] = nu
-            st[D_NU_SD] = sd
-            st[D_THETA] = age
             if lam > best_l:
                 best_l = lam
                 best_c = c
@@ -496,11 +484,7 @@ def detect_tick(
                         failed = c
                 best_nu = -best_nu
         best_score = best_l - thr
-        out[0] = 1.0
-        out[1] = failed
-        out[2] = best_nu
-        out[3] = best_sd
-        out[4] = sl_out
+        _decide(out, 1.0, failed, best_nu, best_sd, sl_out)
         n_out = 1
     return n_out
 
@@ -533,17 +517,13 @@ def gate_tick(
         for c in range(meas.shape[0]):
             if ch_type[c] == m + 7 and valid[c] and healthy[c]:
                 d = abs(meas[c] - yhat[m])
-                if m in (0, 1, 4, 5, 6):
+                if ANGLE[m]:
                     d = abs((meas[c] - yhat[m] + math.pi) % (2.0 * math.pi) - math.pi)
                 if d > far:
                     far, far_c = d, c
         if far_c >= 0:
             worst = ratio
-            out[0] = 1.0
-            out[1] = far_c
-            out[2] = r_pre[m]
-            out[3] = math.nan
-            out[4] = -1.0
+            _decide(out, 1.0, far_c, r_pre[m], math.nan, -1.0)
             n_out = 1
     if n_out:
         count[int(ch_type[int(out[1])]) - 7] = 0

@@ -210,7 +210,7 @@ def propagate_linear(
 
 
 # wrap-around measurements (angles): azimuth, elevation, φ, θ, ψ
-_ANGLE = (True, True, False, False, True, True, True, False)
+ANGLE = (True, True, False, False, True, True, True, False)
 
 
 @njit(cache=True)
@@ -340,7 +340,7 @@ def nf_update(
             continue
         jb = bias_of_meas[i]
         r = z[i] - y0[i]
-        if _ANGLE[i]:
+        if ANGLE[i]:
             r = wrap(r)
         if jb >= 0:
             r -= b[jb]

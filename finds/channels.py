@@ -44,6 +44,8 @@ HISTORY_GROUPS: dict[str, int] = {
     "nf_inputs": 4,
     "nf_outputs": 5,
     "nf_residuals": 6,
+    "detectors": 7,
+    "expanded_residuals": 8,
     "latitude_longitude": 9,
 }
 
@@ -324,4 +326,113 @@ NAV_ERROR, NAV_EST, NAV_SD, NAV_BIAS, NAV_INPUT, NAV_OUTPUT, NAV_RESIDUAL = (
 NAV_NEES, NAV_NIS, NAV_NIS_DOF = 83, 84, 85
 NAV_LATLON = 86
 N_NAV_KERNEL_CHANNELS = 86
-ALL_CHANNELS: tuple[Channel, ...] = TRUTH_CHANNELS + SENSOR_CHANNELS + NAVIGATOR_CHANNELS
+
+# --- the detectors (Table 6 groups 7 and 8) --------------------------------------------------
+MLS_SENSORS = ("mls_azimuth", "mls_elevation", "mls_range")
+
+
+def detector_channels(sensor: str, replica: int) -> tuple[Channel, Channel, Channel]:
+    """Group 7 of one failure hypothesis: its posterior probability L-q, failure level
+    estimate F-q and the information I-q in it. ``replica`` 0 is the simultaneous failure
+    of every replica of an MLS type (PRIORJ)."""
+    from finds.sensors.catalog import BY_NAME
+
+    s = BY_NAME[sensor]
+    suffix = _UNIT_SUFFIX[s.unit]
+    what = s.name.replace("_", " ")
+    who = f"replica {replica}" if replica else "every replica at once"
+    tag = f"{s.mnemonic}{replica}"
+    return (
+        Channel(
+            f"{s.name}_{replica}_posterior",
+            "detectors",
+            "1",
+            f"L-{tag}",
+            f"a posteriori probability of a failure of {what}, {who}",
+        ),
+        Channel(
+            f"{s.name}_{replica}_failure_level_{suffix}",
+            "detectors",
+            s.unit,
+            f"F-{tag}",
+            f"failure level estimate of {what}, {who} (its most likely onset)",
+        ),
+        Channel(
+            f"{s.name}_{replica}_failure_information_per_{suffix}2",
+            "detectors",
+            f"1/({s.unit})^2",
+            f"I-{tag}",
+            f"information in the failure level estimate of {what}, {who} (1/variance)",
+        ),
+    )
+
+
+DETECTOR_SUMMARY_CHANNELS: tuple[Channel, ...] = (
+    Channel(
+        "no_failure_posterior",
+        "detectors",
+        "1",
+        "L-NF",
+        "a posteriori probability that no failure has occurred",
+    ),
+    Channel(
+        "hypothesis",
+        "detectors",
+        "1",
+        "HYP-I",
+        "the most probable hypothesis: 0 no failure, else 10 x Table 1 sensor index + "
+        "replica (82 = MLS elevation replica 2; 80 = every elevation replica at once)",
+    ),
+)
+
+
+def residual_channels(sensor: str, replica: int) -> tuple[Channel, Channel]:
+    """Group 8 of one MLS replica: its own (non-averaged) residual RF-m and that residual
+    through the Gauss-Markov whitening filter RN-m."""
+    from finds.sensors.catalog import BY_NAME
+
+    s = BY_NAME[sensor]
+    suffix = _UNIT_SUFFIX[s.unit]
+    what = s.name.replace("_", " ")
+    tag = f"{s.mnemonic}{replica}"
+    return (
+        Channel(
+            f"{s.name}_{replica}_residual_{suffix}",
+            "expanded_residuals",
+            s.unit,
+            f"RF-{tag}",
+            f"{what} replica {replica} residual: its measurement less the filter's noise-free "
+            "prediction (before the update, less the bias estimate)",
+        ),
+        Channel(
+            f"{s.name}_{replica}_whitened_residual_{suffix}",
+            "expanded_residuals",
+            s.unit,
+            f"RN-{tag}",
+            f"{what} replica {replica} residual through the colored-noise filter "
+            "r_k - a r_(k-1), a = exp(-dt/tau) of the MLS noise",
+        ),
+    )
+
+
+def _all_detector_channels() -> tuple[Channel, ...]:
+    from finds.sensors.catalog import MAX_REPLICAS, SENSORS
+
+    out = [
+        c
+        for s in SENSORS
+        for replica in range(1, MAX_REPLICAS + 1)
+        for c in detector_channels(s.name, replica)
+    ]
+    out += [c for s in MLS_SENSORS for c in detector_channels(s, 0)]
+    out += DETECTOR_SUMMARY_CHANNELS
+    out += [
+        c for s in MLS_SENSORS for r in range(1, MAX_REPLICAS + 1) for c in residual_channels(s, r)
+    ]
+    return tuple(out)
+
+
+DETECTOR_CHANNELS: tuple[Channel, ...] = _all_detector_channels()
+ALL_CHANNELS: tuple[Channel, ...] = (
+    TRUTH_CHANNELS + SENSOR_CHANNELS + NAVIGATOR_CHANNELS + DETECTOR_CHANNELS
+)

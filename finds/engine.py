@@ -610,6 +610,34 @@ def _apply_detection(
 
 
 @njit(cache=True)
+def _mls_residuals(
+    meas, valid, ch_type, yhat, xh, bh, bias_of_meas, nav_prm, rf_prev, hrow, out
+):  # fmt: skip
+    """History group 8: each MLS replica's own residual before the update against the
+    predicted noise-free output, r = z − (ŷ − n̂) − b̂ with n̂ the filter's Gauss-Markov
+    noise state (RF-m: the replica's correlated noise, bias and failure), and r through the
+    Gauss-Markov whitening filter r_k − a r_(k−1) (RN-m, white without a failure).
+    ``out`` columns: 4 (channels + 3) + c, and + channels for RN."""
+    n_ch = meas.shape[0]
+    base = 4 * (n_ch + 3)
+    for c in range(n_ch):
+        i = ch_type[c] - 7
+        if i < 0 or i > 2:
+            continue
+        r = np.nan
+        if valid[c]:
+            r = meas[c] - (yhat[i] - xh[NX_NAV + i])
+            if nk.ANGLE[i]:
+                r = nk.wrap(r)
+            if bias_of_meas[i] >= 0:
+                r -= bh[bias_of_meas[i]]
+        if hrow >= 0:
+            out[hrow, base + c] = r
+            out[hrow, base + n_ch + c] = r - nav_prm[ns.N_GM_A + i] * rf_prev[c]
+        rf_prev[c] = r
+
+
+@njit(cache=True)
 def _detector_sigma2(det_sig, yhat, sigma2):
     for m in range(14):
         sigma2[m] = det_sig[0, m]
@@ -623,7 +651,7 @@ def _screen(
     nav_prm, det_prm, det_sig, z, z_valid, n_used, u_now, u_prev, yhat, bh, bias_of_meas,
     residual_var, r_pre, v_pre, r_var, xh, Pb, V, bias_type, bias_var, sigma2, dstate, wring,
     wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
-    gate_count, window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+    gate_count, window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat,
 ):  # fmt: skip
     """The parity detectors and healers ahead of the filter: phase 0 the inputs' gross
     failures before the propagation, phase 1 the outputs before the update. A replica
@@ -654,7 +682,7 @@ def _screen(
             t, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, sigma2,
             det_sig[1], r_pre, v_pre, det_prm, dstate, wring, wcount, whead, pring, iring,
             icount, ihead, sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5,
-            phase, det_sig[2], det_sig[3], u_avg, u_ema, dt, out,
+            phase, det_sig[2], det_sig[3], u_avg, u_ema, dt, out, stat,
         )  # fmt: skip
     if n_act == 0:
         return n_ev
@@ -678,7 +706,7 @@ def _detect(
     det_sig, yhat, residual, residual_var, n_used, bias_of_meas, xh, bh, Pb, V, bias_type, bias_var,
     u_now, ws, wsV, gain_x, gain_b, sigma2, dstate, wring, wcount, whead, pring, iring, icount,
     ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, sig_use, u_avg, u_ema, window_ticks, out,
-    n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+    n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat,
 ):  # fmt: skip
     """The signature detectors after the filter's update: the failure signatures' step,
     then the decision on the inputs and on single output replicas (not with the baseline)."""
@@ -710,7 +738,7 @@ def _detect(
         t, meas, valid, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], residual,
         residual_var, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
         sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, 2, det_sig[2],
-        det_sig[3], u_avg, u_ema, dt, out,
+        det_sig[3], u_avg, u_ema, dt, out, stat,
     )  # fmt: skip
     if n_act == 0:
         return n_ev
@@ -892,6 +920,7 @@ def _fly_kernel(
     nav_hist: np.ndarray,
     det_prm: np.ndarray,
     det_sig: np.ndarray,
+    det_hist: np.ndarray,
 ) -> tuple[int, int, int, float]:
     """Fly one run in place; returns (n_events, n_history, status, t_end)."""
     dt = sc[I_DT]
@@ -992,6 +1021,10 @@ def _fly_kernel(
     icount = np.zeros(14, dtype=np.int64)
     ihead = np.zeros(14, dtype=np.int64)
     det_out = np.zeros(5)
+    # history groups 7-8: every hypothesis' (λ, ν̂, σ) this tick (a channel's row, then the
+    # three MLS types' simultaneous failures), the MLS replicas' previous residuals
+    hyp_stat = np.full((n_ch + 3, 4), np.nan)
+    rf_prev = np.full(n_ch, np.nan)
     r_pre = np.zeros(8)
     v_pre = np.full(8, np.nan)
     u_avg = np.zeros(6)
@@ -1480,6 +1513,9 @@ def _fly_kernel(
                 if limited and (meas[c] <= ch_f[c, sk.CF_LO] or meas[c] >= ch_f[c, sk.CF_HI]):
                     nav_valid[c] = False
             first_nav = nav_start
+            for k in range(hyp_stat.shape[0]):
+                hyp_stat[k, 0] = np.nan
+                hyp_stat[k, 3] = np.nan
             if det_run and not on_ground and nav_on:
                 # the inputs' gross failures, before they enter the propagation
                 n_ev = _screen(
@@ -1489,6 +1525,7 @@ def _fly_kernel(
                     nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
                     iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
                     gate_count, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                    hyp_stat,
                 )  # fmt: skip
             code = _navigator_tick(
                 nav_start, dt, g0, truth_nav, meas, nav_valid, healthy, ch_type, ch_rep,
@@ -1499,6 +1536,10 @@ def _fly_kernel(
             # the detectors watch the approach and landing: they stop at touchdown
             detecting = det_run and not on_ground
             if code == 0:
+                _mls_residuals(
+                    meas, det_valid, ch_type, yhat, xh, bh, nav_bias_of_meas, nav_prm,
+                    rf_prev, hrow, det_hist,
+                )  # fmt: skip
                 if detecting and not first_nav:
                     n_ev = _screen(
                         1, t, dt, meas, det_valid, nav_valid, healthy, ch_type, ch_rep,
@@ -1507,7 +1548,7 @@ def _fly_kernel(
                         r_var, xh, Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring,
                         wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc,
                         sig_age, u_avg, u_ema, gate_count, window_ticks, det_out, n_ev, obs, ev_t,
-                        ev_code, ev_ints, ev_f,
+                        ev_code, ev_ints, ev_f, hyp_stat,
                     )  # fmt: skip
                 code = _navigator_correct(
                     first_nav, truth_nav, xh, Pt, Vn, bh, Pb, nav_bias_type, u_mid, u_now,
@@ -1525,7 +1566,12 @@ def _fly_kernel(
                     nav_wsV, gain_x, gain_b, sigma2, dstate, wring, wcount, whead, pring, iring,
                     icount, ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, sig_use, u_avg,
                     u_ema, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
+                    hyp_stat,
                 )  # fmt: skip
+            if hrow >= 0:
+                for k in range(hyp_stat.shape[0]):
+                    for j in range(4):
+                        det_hist[hrow, 4 * k + j] = hyp_stat[k, j]
             if code > 0:
                 n_ev = _emit(n_ev, t, _EV_DIVERGENT, code, obs, ev_t, ev_code, ev_ints, ev_f)
                 n_ev = _emit(n_ev, t, _EV_ABORT, 0, obs, ev_t, ev_code, ev_ints, ev_f)
@@ -1732,6 +1778,7 @@ def fly(cfg: FindsConfig) -> RunResult:
         [mls_geo[: mls.EL_Z + 1], [prm[_P_X_MAIN], prm[_P_Y_MAIN], prm[_P_Z_GEAR]]]
     )
     nav_hist = np.full((n_hist if prog.navigator else 1, N_NAV_KERNEL_CHANNELS + 4), np.nan)
+    det_hist = np.full((n_hist if prog.navigator else 1, 6 * suite.n_channels + 12), np.nan)
     seg = route.seg.copy()
 
     args = [
@@ -1773,6 +1820,7 @@ def fly(cfg: FindsConfig) -> RunResult:
         nav_hist,
         det_prm,
         det_sig,
+        det_hist,
     ]
     startup_s = _warm_up(args)
     t0 = time.perf_counter()
@@ -1797,17 +1845,21 @@ def fly(cfg: FindsConfig) -> RunResult:
             channels=sensor_model.history_channels(suite),
             history=sens_hist[:n_h].copy(),
         ),
-        navigator=_navigator_record(cfg, route, nav_hist[:n_h], hist_t[:n_h])
+        navigator=_navigator_record(
+            cfg, route, nav_hist[:n_h], hist_t[:n_h], suite.channels, det_hist[:n_h]
+        )
         if prog.navigator
         else None,
     )
 
 
 def _navigator_record(
-    cfg: FindsConfig, route, nav_hist: np.ndarray, t: np.ndarray
+    cfg: FindsConfig, route, nav_hist: np.ndarray, t: np.ndarray, channels, det_hist: np.ndarray
 ) -> NavigatorRecord:
-    """The filter's history with the latitude/longitude estimates (Table 6 group 9)."""
+    """The filter's history with the latitude/longitude estimates (Table 6 group 9) and the
+    detectors' (groups 7-8)."""
     from finds.geo import runway_to_latlon
+    from finds.navigator.detector_history import detector_record
 
     h = nav_hist.copy()
     lat, lon, _ = runway_to_latlon(
@@ -1819,4 +1871,10 @@ def _navigator_record(
     if len(t) > 1:
         h[:, N_NAV_KERNEL_CHANNELS + 2] = np.gradient(lat, t)
         h[:, N_NAV_KERNEL_CHANNELS + 3] = np.gradient(lon, t)
-    return NavigatorRecord(history=h, bias_states=tuple(cfg.navigator.bias_states))
+    det_channels, det_data = detector_record(cfg, channels, det_hist)
+    return NavigatorRecord(
+        history=h,
+        bias_states=tuple(cfg.navigator.bias_states),
+        detector_channels=det_channels,
+        detector_history=det_data,
+    )

@@ -31,11 +31,15 @@ class SensorRecord:
 class NavigatorRecord:
     """The no-fail filter of one run: its history (one column per
     ``finds.channels.NAVIGATOR_CHANNELS``, NaN before turn-on and for unused bias states),
-    the bias states (sensor names) and the start-up values of Fig. 8 Tables II-III."""
+    the bias states (sensor names) and the start-up values of Fig. 8 Tables II-III; the
+    detectors' history (Table 6 groups 7-8: the hypotheses they watched, the MLS replicas'
+    residuals), one column per ``detector_channels``."""
 
     history: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     bias_states: tuple[str, ...] = ()
     initial: dict = field(default_factory=dict)
+    detector_channels: tuple[Channel, ...] = ()
+    detector_history: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
 
 @dataclass(frozen=True)

@@ -347,8 +347,8 @@ ELEVEN = _list([40.0 + i / 100 for i in range(11)])
 GROUPS = (
     "'ground_track', 'true_attitudes', 'true_body_accel', 'airspeed', 'performance',"
     " 'body_rates', 'controls', 'measurement_errors', 'nf_state_error', 'nf_estimate',"
-    " 'nf_uncertainty', 'nf_bias', 'nf_inputs', 'nf_outputs', 'nf_residuals',"
-    " 'latitude_longitude'"
+    " 'nf_uncertainty', 'nf_bias', 'nf_inputs', 'nf_outputs', 'nf_residuals', 'detectors',"
+    " 'expanded_residuals', 'latitude_longitude'"
 )
 NW4 = "(NW = len(route.latitude_deg) = 4)"
 

@@ -83,6 +83,30 @@ def _decide(out: np.ndarray, kind: float, c: int, nu: float, sd: float, slot: fl
 
 
 @njit(cache=True)
+def _record(stat: np.ndarray, row: int, lam: float, nu: float, sd: float) -> None:
+    """A hypothesis' statistics this tick (history group 7): (λ, ν̂, σ_ν), the larger λ
+    when two tests watch it (an input's gross and signature tests)."""
+    if math.isnan(stat[row, 0]) or lam >= stat[row, 0]:
+        stat[row, 0] = lam
+        stat[row, 1] = nu
+        stat[row, 2] = sd
+
+
+@njit(cache=True)
+def _innovation_step(iring, count: int, head: int, m: int, age_max: int):
+    """(Σ r/s, Σ 1/s) of output type m's averaged innovations over the last
+    ``age_max`` + 1 ticks: the step μ̂ = Σ(r/s)/Σ(1/s), σ_μ = (Σ 1/s)^−½."""
+    L = iring.shape[1]
+    sr = 0.0
+    si = 0.0
+    for age in range(min(age_max + 1, count)):
+        k = (head - age) % L
+        sr += iring[m, k, 0]
+        si += iring[m, k, 1]
+    return sr, si
+
+
+@njit(cache=True)
 def _ring_push(ring: np.ndarray, count: np.ndarray, head: np.ndarray, c: int, value: float):
     L = ring.shape[1]
     head[c] = (head[c] + 1) % L
@@ -201,14 +225,15 @@ def _best_signature(h: int, max_age: int, sig_acc, sig_age):
 
 
 @njit(cache=True)
-def _gross_input(t_m, n, total, meas, valid, healthy, ch_type, sigma2, thr, dstate, dt):
+def _gross_input(t_m, n, total, meas, valid, healthy, ch_type, sigma2, thr, dstate, dt, stat):
     """Single-sample parity test of an input type's replicas for gross failures (hardover,
     null, large jumps), before they corrupt the filter. The parity's offset (the replicas'
     relative bias, misalignment times the body rates, scale factors) is tracked by a
     running mean of ``GROSS_OFFSET_S``; the test is λ₁ = (p − o)²/var p against the Bayes
     threshold. Isolation: with three or more replicas the largest λ₁; with two (p₁ = −p₂)
     the replica whose sample jumped most since the last tick. Returns (score λ₁ − thr,
-    channel, ν̂, σ) with score ≤ 0 when there is no decision."""
+    channel, ν̂, σ) with score ≤ 0 when there is no decision; ``stat`` receives each tested
+    replica's (λ₁, ν̂, σ)."""
     best_s, best_c, best_nu, best_sd, best_jump = 0.0, -1, 0.0, 0.0, -1.0
     var_p = sigma2 * n / (n - 1)
     k = GROSS_OFFSET_S / dt
@@ -226,6 +251,7 @@ def _gross_input(t_m, n, total, meas, valid, healthy, ch_type, sigma2, thr, dsta
             continue
         e = p - st[D_OFFSET]
         lam = e * e / var_p
+        _record(stat, c, lam, e, math.sqrt(var_p))
         if lam <= thr:
             st[D_OFFSET] += e / (k + 1.0)
             continue
@@ -275,6 +301,7 @@ def detect_tick(
     u_ema: np.ndarray,
     dt: float,
     out: np.ndarray,
+    stat: np.ndarray,
 ) -> int:
     """One tick of the detectors.
 
@@ -290,7 +317,11 @@ def detect_tick(
     threshold λ, BTHRSH, FTHRSH, healing ticks) in SI. ``out`` receives at most one action:
     (kind, channel, ν̂, σ_ν, signature slot or −1) with kind 1 = isolated, 2 = healed,
     3 = every replica of the channel's MLS type isolated (a simultaneous failure, PRIORJ);
-    returns the number of actions (0 or 1): one change per tick.
+    returns the number of actions (0 or 1): one change per tick. ``stat`` (channels + 3, 4)
+    receives every watched hypothesis' (λ, ν̂, σ_ν, isolation λ): a replica's in its
+    channel's row, the simultaneous failure of MLS type k (0 azimuth .. 2 range) in row
+    channels + k; the isolation λ is a dual output replica's one-sided z² of the averaged
+    innovation's step (NaN otherwise).
     """
     n_ch = meas.shape[0]
     n_out = 0
@@ -336,7 +367,7 @@ def detect_tick(
                     dev += d * d * (sf_sd[m] ** 2 if base + k == m else mis_sd[m] ** 2)
                 sc, c_f, nu_f, sd_f = _gross_input(
                     t_m, n, total, meas, valid, healthy, ch_type, sigma2[m] + 2.0 * dev,
-                    det_prm[m, 1], dstate, dt,
+                    det_prm[m, 1], dstate, dt, stat,
                 )  # fmt: skip
                 if sc > best_score and not healing:
                     best_score = sc
@@ -360,6 +391,10 @@ def detect_tick(
             # failure signature (input parity is not used: the replicas' relative
             # misalignment moves it by SDTM·√2 times the body rates in every manoeuvre)
             lam, nu, sd, sl = _best_signature(m, max_age, sig_acc, sig_age)
+            for c in range(n_ch):
+                is_active = t_m > 6 or ch_rep[c] == active_input[m]
+                if ch_type[c] == t_m and valid[c] and healthy[c] and is_active and sl >= 0:
+                    _record(stat, c, lam, nu, sd)
             if lam - thr > best_score and not healing:
                 for c in range(n_ch):
                     is_active = t_m > 6 or ch_rep[c] == active_input[m]
@@ -371,6 +406,8 @@ def detect_tick(
             # a simultaneous failure of every MLS replica of this type moves the average
             # and not the parity: the type's signature against PRIORJ
             lam, nu, sd, sl = _best_signature(m, max_age, sig_acc, sig_age)
+            if sl >= 0 and math.isfinite(det_prm[m, 5]):
+                _record(stat, n_ch + m - 6, lam, nu, sd)
             if lam - det_prm[m, 5] > best_score and not healing:
                 for c in range(n_ch):
                     if ch_type[c] == t_m and valid[c] and healthy[c]:
@@ -443,12 +480,24 @@ def detect_tick(
             _ring_push(wring, wcount, whead, c, w)
             pring[c, whead[c]] = e
             lam, nu, sd, age = _glr_scan(wring[c], wcount[c], whead[c], n_win, a, q)
+            if age >= 0:
+                _record(stat, c, lam, nu, sd)
             if lam > best_l:
                 best_l = lam
                 best_c = c
                 best_nu = nu
                 best_sd = sd
                 best_age = age
+        if n == 2 and t_m >= 7 and best_c >= 0:
+            # for the history, the isolation evidence: the averaged innovation's step
+            # since θ, independent of the parity (z₁ + z₂ against z₁ − z₂); the replica
+            # whose parity jump has the step's sign gets its one-sided λ, z², the other 0
+            sr, si = _innovation_step(iring, icount[m], ihead[m], m, best_age)
+            if si > 0.0:
+                z = sr / math.sqrt(si)
+                for c in range(n_ch):
+                    if ch_type[c] == t_m and valid[c] and healthy[c] and stat[c, 0] >= 0.0:
+                        stat[c, 3] = z * z if (stat[c, 1] > 0.0) == (z > 0.0) else 0.0
         if best_c < 0 or best_l - thr <= best_score or healing:
             continue
         failed = best_c
@@ -466,12 +515,7 @@ def detect_tick(
             failed = limited
         elif n == 2 and t_m >= 7:
             # p₁ = −p₂: the averaged innovation's step since θ says which replica moved
-            sr = 0.0
-            si = 0.0
-            for age in range(min(best_age + 1, icount[m])):
-                k = (ihead[m] - age) % Li
-                sr += iring[m, k, 0]
-                si += iring[m, k, 1]
+            sr, si = _innovation_step(iring, icount[m], ihead[m], m, best_age)
             if si <= 0.0:
                 continue
             mu = sr / si

@@ -415,6 +415,11 @@ def history_table(cfg: FindsConfig, result: RunResult, ids: RunIds) -> pa.Table:
         ]
         names += [NAVIGATOR_CHANNELS[j].name for j in cols]
         data = np.hstack([data, np.asarray(nav.history, dtype=np.float64)[: len(t), cols]])
+        dcols = [j for j, c in enumerate(nav.detector_channels) if c.group in groups]
+        if dcols:
+            names += [nav.detector_channels[j].name for j in dcols]
+            det = np.asarray(nav.detector_history, dtype=np.float64)[: len(t)]
+            data = np.hstack([data, det[:, dcols]])
     n = len(t) * len(names)
     columns = {
         "run_id": _repeat(ids.run_id, n),

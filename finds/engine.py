@@ -524,6 +524,17 @@ def _remove_failure_effect(nu, sl, h, xh, bh, sig_dx, sig_db):
 
 
 @njit(cache=True)
+def _restart_signatures(sig_age, h):
+    """After a reconfiguration the signatures of type h and of the inputs restart at the
+    next window boundary: what they accumulated carried the failure now removed, and the
+    inputs' hypotheses are the ones that explain any output's failure."""
+    for k in range(dt_mod.N_STEP_HYP):
+        if k < 6 or k == h:
+            for sl in range(sig_age.shape[1]):
+                sig_age[k, sl] = -1
+
+
+@njit(cache=True)
 def _apply_detection(
     t, out, healthy, valid, ch_type, ch_rep, active_input, input_comp, xh, bh, Pb, V,
     bias_type, bias_var, u_now, dstate, wcount, icount, sig_dx, sig_db, sig_age, n_ev, obs,
@@ -544,6 +555,8 @@ def _apply_detection(
             dstate[k, dt_mod.D_HEAL_N] = 0.0
             dstate[k, dt_mod.D_HEAL_SUM] = 0.0
             dstate[k, dt_mod.D_HEAL_SQ] = 0.0
+            dstate[k, dt_mod.D_HEAL_DD] = 0.0
+            dstate[k, dt_mod.D_LIMITED] = 0.0
     icount[h] = 0
     obs[_DESC_FAILURE_LEVEL] = nu * _NAV_TYPE_OUT[h]
     obs[_DESC_FAILURE_LEVEL_SD] = out[3] * _NAV_TYPE_OUT[h]
@@ -552,8 +565,7 @@ def _apply_detection(
         for k in range(ch_type.shape[0]):
             if ch_type[k] == st:
                 healthy[k] = False
-        for sl2 in range(sig_age.shape[1]):
-            sig_age[h, sl2] = -1
+        _restart_signatures(sig_age, h)
         _remove_failure_effect(nu, int(out[4]), h, xh, bh, sig_dx, sig_db)
         n_ev = _emit_sensor(
             n_ev, t, _EV_MULTIPLE_DETECTION, 0, st, 0, obs, ev_t, ev_code, ev_ints, ev_f
@@ -564,6 +576,14 @@ def _apply_detection(
     elif out[0] == 1.0:
         healthy[c] = False
         _remove_failure_effect(nu, int(out[4]), h, xh, bh, sig_dx, sig_db)
+        if out[5] != 0.0:
+            # a dual output replica: its half of the average, through the filter so far
+            row = dt_mod.N_STEP_HYP + h - 6
+            for i in range(xh.shape[0]):
+                xh[i] -= out[5] * sig_dx[row, 1, i]
+            for j in range(bh.shape[0]):
+                bh[j] -= out[5] * sig_db[row, 0, j]
+            sig_age[row, 0] = -1
         if st <= 6 and ch_rep[c] == active_input[h]:
             standby = -1
             for k in range(ch_type.shape[0]):
@@ -588,8 +608,7 @@ def _apply_detection(
             else:
                 healthy[c] = True  # the only one left: compensated as a bias
                 input_comp[h] += nu
-        for sl2 in range(sig_age.shape[1]):
-            sig_age[h, sl2] = -1
+        _restart_signatures(sig_age, h)
         n_ev = _emit_sensor(
             n_ev, t, _EV_SINGULAR_DETECTION, 0, st, ch_rep[c], obs, ev_t, ev_code, ev_ints, ev_f
         )
@@ -651,7 +670,7 @@ def _screen(
     nav_prm, det_prm, det_sig, z, z_valid, n_used, u_now, u_prev, yhat, bh, bias_of_meas,
     residual_var, r_pre, v_pre, r_var, xh, Pb, V, bias_type, bias_var, sigma2, dstate, wring,
     wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
-    gate_count, window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat,
+    gate_count, window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat, ws, wsV, drive,
 ):  # fmt: skip
     """The parity detectors and healers ahead of the filter: phase 0 the inputs' gross
     failures before the propagation, phase 1 the outputs before the update. A replica
@@ -682,7 +701,8 @@ def _screen(
             t, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, sigma2,
             det_sig[1], r_pre, v_pre, det_prm, dstate, wring, wcount, whead, pring, iring,
             icount, ihead, sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5,
-            phase, det_sig[2], det_sig[3], u_avg, u_ema, dt, out, stat,
+            phase, det_sig[2], det_sig[3], u_avg, u_ema, dt, out, stat, ws[1], wsV[0], ws[6][:8],
+            bias_of_meas, sig_dx, sig_db, drive, ws[8][1],
         )  # fmt: skip
     if n_act == 0:
         return n_ev
@@ -706,7 +726,7 @@ def _detect(
     det_sig, yhat, residual, residual_var, n_used, bias_of_meas, xh, bh, Pb, V, bias_type, bias_var,
     u_now, ws, wsV, gain_x, gain_b, sigma2, dstate, wring, wcount, whead, pring, iring, icount,
     ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, sig_use, u_avg, u_ema, window_ticks, out,
-    n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat,
+    n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat, drive,
 ):  # fmt: skip
     """The signature detectors after the filter's update: the failure signatures' step,
     then the decision on the inputs and on single output replicas (not with the baseline)."""
@@ -722,23 +742,45 @@ def _detect(
         if not sig_use[h]:
             for sl in range(sig_age.shape[1]):
                 sig_age[h, sl] = -1
+    # a dual output's parity-driven signature (its isolation and its effect on the
+    # estimate) runs while the filter averages exactly two of its replicas
+    for i in range(8):
+        h = dt_mod.N_STEP_HYP + i
+        sig_use[h] = n_used[i] == 2
+        if not sig_use[h]:
+            sig_age[h, 0] = -1
+        elif sig_age[h, 0] < 0:
+            sig_age[h, 0] = 0
+            sig_dx[h, 0, :] = 0.0
+            sig_db[h, 0, :] = 0.0
+            icount[h] = 0
+    n_cycle = sig_dx.shape[1] - 1  # the last slot is every output hypothesis' fresh onset
     if sig_tick[0] % window_ticks == 0:
         dt_mod.signature_restart(
-            (sig_tick[0] // window_ticks) % sig_dx.shape[1], sig_use, sig_dx, sig_db, sig_acc,
-            sig_age,
-        )  # fmt: skip
+            (sig_tick[0] // window_ticks) % n_cycle, sig_use, sig_dx, sig_db, sig_acc, sig_age
+        )
+    # an output step may start at any tick, not only at a window boundary: its hypotheses
+    # also get the onset at this tick (an input's signature grows too slowly to need it)
+    for h in range(6, dt_mod.N_STEP_HYP):
+        if sig_use[h]:
+            sig_dx[h, n_cycle, :] = 0.0
+            sig_db[h, n_cycle, :] = 0.0
+            sig_acc[h, n_cycle, :] = 0.0
+            sig_age[h, n_cycle] = 0
     sig_tick[0] += 1
     if not first:
         dt_mod.signature_step(
             ws[1], wsV[0], ws[4][:, :6], ws[6][:8], gain_x, gain_b, bias_of_meas, residual,
-            residual_var, n_used, dt, sig_dx, sig_db, sig_acc, sig_age, ws[8][1],
+            residual_var, n_used, dt, sig_dx, sig_db, sig_acc, sig_age, ws[8][1], drive, iring,
+            icount, ihead,
         )  # fmt: skip
     _detector_sigma2(det_sig, yhat, sigma2)
     n_act = dt_mod.detect_tick(
         t, meas, valid, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], residual,
         residual_var, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
         sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, 2, det_sig[2],
-        det_sig[3], u_avg, u_ema, dt, out, stat,
+        det_sig[3], u_avg, u_ema, dt, out, stat, ws[1], wsV[0], ws[6][:8], bias_of_meas, sig_dx,
+        sig_db, drive, ws[8][1],
     )  # fmt: skip
     if n_act == 0:
         return n_ev
@@ -1003,12 +1045,17 @@ def _fly_kernel(
     n_slots = 1
     for m in range(14):
         n_slots = max(n_slots, int(det_prm[m, 0]) // max(window_ticks, 1) + 1)
-    sig_dx = np.zeros((14, n_slots, NF_NAV))
-    sig_db = np.zeros((14, n_slots, nb))
-    sig_acc = np.zeros((14, n_slots, 2))
-    sig_age = -np.ones((14, n_slots), dtype=np.int64)
+    n_hyp = dt_mod.N_HYP
+    # + the outputs' fresh-onset slot (the parity-driven rows use slots 0 and 1)
+    n_slots += 1
+    sig_dx = np.zeros((n_hyp, n_slots, NF_NAV))
+    sig_db = np.zeros((n_hyp, n_slots, nb))
+    sig_acc = np.zeros((n_hyp, n_slots, 2))
+    sig_age = -np.ones((n_hyp, n_slots), dtype=np.int64)
     sig_tick = np.zeros(1, dtype=np.int64)
-    sig_use = np.zeros(14, dtype=np.bool_)
+    sig_use = np.zeros(n_hyp, dtype=np.bool_)
+    # dual outputs: e₁/2, the first replica's channel, 1 while detected and not isolated
+    drive = np.zeros((3, 8))
     gain_x = np.zeros((8, NF_NAV))
     gain_b = np.zeros((8, nb))
     input_comp = np.zeros(6)
@@ -1017,10 +1064,10 @@ def _fly_kernel(
     pring = np.zeros((n_ch, n_ring))
     wcount = np.zeros(n_ch, dtype=np.int64)
     whead = np.zeros(n_ch, dtype=np.int64)
-    iring = np.zeros((14, n_ring, 2))
-    icount = np.zeros(14, dtype=np.int64)
-    ihead = np.zeros(14, dtype=np.int64)
-    det_out = np.zeros(5)
+    iring = np.zeros((n_hyp, n_ring, 2))
+    icount = np.zeros(n_hyp, dtype=np.int64)
+    ihead = np.zeros(n_hyp, dtype=np.int64)
+    det_out = np.zeros(6)
     # history groups 7-8: every hypothesis' (λ, ν̂, σ) this tick (a channel's row, then the
     # three MLS types' simultaneous failures), the MLS replicas' previous residuals
     hyp_stat = np.full((n_ch + 3, 4), np.nan)
@@ -1525,7 +1572,7 @@ def _fly_kernel(
                     nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
                     iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
                     gate_count, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
-                    hyp_stat,
+                    hyp_stat, nav_ws, nav_wsV, drive,
                 )  # fmt: skip
             code = _navigator_tick(
                 nav_start, dt, g0, truth_nav, meas, nav_valid, healthy, ch_type, ch_rep,
@@ -1548,7 +1595,7 @@ def _fly_kernel(
                         r_var, xh, Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring,
                         wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc,
                         sig_age, u_avg, u_ema, gate_count, window_ticks, det_out, n_ev, obs, ev_t,
-                        ev_code, ev_ints, ev_f, hyp_stat,
+                        ev_code, ev_ints, ev_f, hyp_stat, nav_ws, nav_wsV, drive,
                     )  # fmt: skip
                 code = _navigator_correct(
                     first_nav, truth_nav, xh, Pt, Vn, bh, Pb, nav_bias_type, u_mid, u_now,
@@ -1566,7 +1613,7 @@ def _fly_kernel(
                     nav_wsV, gain_x, gain_b, sigma2, dstate, wring, wcount, whead, pring, iring,
                     icount, ihead, sig_dx, sig_db, sig_acc, sig_age, sig_tick, sig_use, u_avg,
                     u_ema, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
-                    hyp_stat,
+                    hyp_stat, drive,
                 )  # fmt: skip
             if hrow >= 0:
                 for k in range(hyp_stat.shape[0]):

@@ -6,6 +6,9 @@ type at a time drawn in [60, 200] s, once repaired 20 s after the onset and once
 permanent, and prints per type the share of repaired failures healed (event 17) within
 two healing windows (KMXHLR × WINDOW) of the repair, the median and largest delay after
 the repair, and the permanent failures healed (there should be none).
+
+``--sensors accel_x,accel_z`` picks the types; inputs are healed only when their detectors
+run (``navigator=matched``, or ``navigator.detect_inputs=true``).
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from finds import streams
 from finds.config import FailureSpec, FindsConfig, compose
 from finds.engine import fly
 from finds.events import Event
+from finds.sensors.catalog import BY_NAME
 
 SENSORS = ("mls_azimuth", "mls_elevation", "mls_range", "airspeed", "attitude_theta")
 REPAIR_AFTER_S = 20.0
@@ -38,8 +42,13 @@ def one(base: FindsConfig, sensor: str, seed: int, repaired: bool) -> tuple:
         failures=replace(base.failures, schedule=(spec,)),
     )
     r = fly(cfg)
-    codes = zip(r.event_t_s, r.event_code, strict=True)
-    heals = [float(t) for t, c in codes if c == Event.SENSOR_HEALED]
+    # the failed replica's healings (a wrongly isolated healthy one may heal too)
+    index = BY_NAME[sensor].index
+    heals = [
+        float(t)
+        for t, c, ints in zip(r.event_t_s, r.event_code, r.event_ints, strict=True)
+        if c == Event.SENSOR_HEALED and int(ints[1]) == index and int(ints[2]) == 1
+    ]
     return sensor, repaired, end, heals
 
 
@@ -52,6 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pipelines.healing", description=__doc__)
     parser.add_argument("--seeds", type=_seeds, default=range(1, 21), help="lo:hi")
     parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--sensors", default=",".join(SENSORS))
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args(argv)
     base = compose(
@@ -59,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
         + args.overrides
     )
     windows_s = 2 * base.navigator.healing_windows * base.navigator.window_s
-    cases = [(s, seed, rep) for s in SENSORS for seed in args.seeds for rep in (True, False)]
+    sensors = args.sensors.split(",")
+    cases = [(s, seed, rep) for s in sensors for seed in args.seeds for rep in (True, False)]
     fly(replace(base, program=replace(base.program, stop_time_s=1.0)))  # compile once
     if args.jobs <= 1:
         res = [one(base, *c) for c in cases]
@@ -72,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
         "| median / largest delay (s) | permanent failures healed |"
     )
     print("|---|---|---|---|")
-    for s in SENSORS:
+    for s in sensors:
         rep = [x for x in res if x[0] == s and x[1]]
         perm = [x for x in res if x[0] == s and not x[1]]
         delays = np.array([x[3][0] - x[2] for x in rep if x[3] and x[3][0] >= x[2]])

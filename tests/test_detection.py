@@ -10,6 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from finds.channels import NAV
 from finds.config import compose
 from finds.engine import fly
 from finds.events import DESC, Event
@@ -173,3 +174,113 @@ def test_max_redundancy_2_ignores_the_third_replica():
     assert two.status == "landed"
     three = fly(compose(base))
     assert [(d[1], d[2]) for d in _detections(three)] == [(10, 3)]
+
+
+@pytest.mark.parametrize("seed", [3, 11])
+def test_dual_elevation_ramp_is_isolated_by_its_effect_and_removed(seed):
+    """A ramp reaching 10σ of the normal bias (0.03°) in 10 s on El-1 of a dual set, with
+    the matched filter (input detectors on). The parity cannot say which replica drifts;
+    the parity-driven signature test does, El-1 and nothing else is declared (no input
+    while the isolation waits), the estimate is corrected by the ramp's half of the average,
+    and the aircraft lands. Fixed seeds; tolerance: the correction removes more than half
+    of the height error the ramp caused."""
+    ramp = (
+        "+failures.schedule=[{sensor: mls_elevation, replica: 1, mode: ramp, level: 0.03,"
+        " onset_s: 100, onset_jitter_s: 0}]"
+    )
+    r = fly(
+        compose(
+            [*SAMPLE, "navigator=matched", "failures=none", ramp, f"program.seed={seed}",
+             "program.history_every=1"]
+        )
+    )  # fmt: skip
+    dets = _detections(r)
+    assert [(d[1], d[2]) for d in dets] == [(8, 1)], dets
+    assert r.status == "landed"
+    t_iso = dets[0][0]
+    t = r.history_t_s
+    ez = r.navigator.history[:, NAV["z_error_m"]]
+    before = abs(ez[np.argmin(abs(t - (t_iso - 0.05)))])
+    after = abs(ez[np.argmin(abs(t - t_iso))])
+    assert before > 5.0  # the ramp reached the estimate while the isolation waited
+    assert after < 0.5 * before, (before, after)
+
+
+@pytest.mark.parametrize("end_s", [120.0, None])
+def test_a_repaired_input_heals_as_a_standby_and_a_permanent_one_does_not(end_s):
+    """A 10σ bias on accelerometer x replica 1 (dual set, matched filter with the input
+    detectors) at 100 s: isolated at once, the standby takes over; repaired at 120 s it
+    is readmitted within two healing windows (KMXHLR × WINDOW = 3 s), as a standby (the
+    active replica stays 2); a permanent one never is."""
+    end = f", end_s: {end_s}" if end_s is not None else ""
+    sched = (
+        "+failures.schedule=[{sensor: accel_x, replica: 1, mode: bias, level: 10,"
+        f" onset_s: 100, onset_jitter_s: 0{end}}}]"
+    )
+    r = fly(compose([*SAMPLE, "navigator=matched", "failures=none", sched]))
+    dets = _detections(r)
+    assert [(d[1], d[2]) for d in dets] == [(1, 1)], dets
+    assert 0.0 <= dets[0][0] - 100.0 <= 0.2
+    heal = [
+        (float(t), int(i[1]), int(i[2]))
+        for t, c, i in zip(r.event_t_s, r.event_code, r.event_ints, strict=True)
+        if c == Event.SENSOR_HEALED
+    ]
+    if end_s is None:
+        assert heal == []
+    else:
+        assert [(h[1], h[2]) for h in heal] == [(1, 1)]
+        assert 120.0 <= heal[0][0] <= 126.0 + 1e-9
+    assert r.status == "landed"
+
+
+def test_single_elevation_step_is_declared_on_its_onset_tick():
+    """One elevation replica (no parity), matched filter with the input detectors: a 10σ
+    bias (0.30°) at 100.02 s, between two window boundaries. The output hypothesis with its
+    onset at the current tick explains it; an accelerometer bias from the last boundary
+    does not. Fixed seed; tolerance: declared within 0.1 s, level within 0.1° of 0.30°."""
+    sched = (
+        "+failures.schedule=[{sensor: mls_elevation, replica: 1, mode: bias, level: 10,"
+        " onset_s: 100.02, onset_jitter_s: 0}]"
+    )
+    r = fly(
+        compose([*SAMPLE, "navigator=matched", "failures=none", "sensors.mls.replicas=1", sched])
+    )
+    dets = _detections(r)
+    assert dets, "not detected"
+    t, sensor_type, replica, level = dets[0]
+    assert (sensor_type, replica) == (8, 1), dets
+    assert 0.0 <= t - 100.0 <= 0.1
+    assert level == pytest.approx(0.30, abs=0.1)
+    assert [(d[1], d[2]) for d in dets] == [(8, 1)], dets
+
+
+def _heals(r):
+    return [
+        (float(t), int(i[1]), int(i[2]))
+        for t, c, i in zip(r.event_t_s, r.event_code, r.event_ints, strict=True)
+        if c == Event.SENSOR_HEALED
+    ]
+
+
+def test_a_frozen_replica_is_not_readmitted_until_it_moves_again():
+    """A null reads like a healthy replica while the true value is near zero (the yaw rate
+    in straight flight): a nulled r gyro is never readmitted, and a nulled azimuth replica
+    (the azimuth is near zero on the final approach) heals only after its repair."""
+    null_r = (
+        "+failures.schedule=[{sensor: rate_gyro_r, replica: 1, mode: 'null', onset_s: 100,"
+        " onset_jitter_s: 0}]"
+    )
+    r = fly(compose([*SAMPLE, "navigator=matched", "failures=none", null_r]))
+    assert [(d[1], d[2]) for d in _detections(r)] == [(6, 1)]
+    assert _heals(r) == []
+    assert r.status == "landed"
+    null_az = (
+        "+failures.schedule=[{sensor: mls_azimuth, replica: 1, mode: 'null', onset_s: 100,"
+        " onset_jitter_s: 0, end_s: 150}]"
+    )
+    r = fly(compose([*SAMPLE, "failures=none", null_az]))
+    assert [(d[1], d[2]) for d in _detections(r)] == [(7, 1)]
+    heals = _heals(r)
+    assert [(h[1], h[2]) for h in heals] == [(7, 1)]
+    assert 150.0 <= heals[0][0] <= 156.0 + 1e-9

@@ -10,8 +10,9 @@ against the mean of the other healthy replicas,
     \\operatorname{var} p_j = \\sigma^2 \\frac{n}{n-1},
 
 less its normal offset o_j (the replicas' normal operating biases differ): the mean of the
-first ``WARM_UP_S`` (no decision before), then a running mean of p_j delayed by the
-estimation window so that a new failure does not leak into it. The
+first ``WARM_UP_S`` (no decision before), then the mean of every p_j since, delayed by
+the estimation window so that a new failure does not leak into it (the output replicas'
+relative biases are constant: a running mean would absorb a slow ramp). The
 MLS noise is first-order Gauss-Markov (a = exp(−dt/τ)); the parity is whitened,
 w_k = (p_k − o) − a (p_{k−1} − o), white with variance q = (1 − a²) var p. A bias jump ν
 at tick θ has the whitened signature g_θ = 1, g_k = 1 − a after it. The generalized
@@ -29,10 +30,14 @@ declares a failure when the posterior odds of the best hypothesis beat "no failu
 
 Isolation. With three or more replicas the replica with the largest λ is the failed one
 (its parity moves by ν, the others' by ν/(n−1)). With two, p₁ = −p₂: the parity detects
-but cannot say which. The filter's averaged innovation of the type then decides: it moves
-by +ν/2 (less what the filter has absorbed) when replica 1 failed with p₁'s jump +ν and by
-−ν/2 when replica 2 failed. Its step since θ, μ̂ = Σ(r/s)/Σ(1/s) with σ_μ = (Σ 1/s)^−½,
-isolates when |μ̂|/σ_μ exceeds ``ISOLATION_Z``; until then the detection waits.
+but cannot say which. The filter's innovations then decide: if replica 1 failed its
+average carried e₁/2 (half the parity less its offset, whatever the failure's shape), if
+replica 2 failed −e₁/2. The filter's response to that drive (``signature_step``) gives the
+innovations' signature g under "replica 1"; z = Σ g r/s / (Σ g²/s)^½ since θ is the
+normalised log-likelihood ratio of the two, and isolates when |z| exceeds
+``ISOLATION_Z`` (until then the detection waits, and so do the signature decisions of
+phase 2, whose innovations carry the pending failure). The estimate is then corrected by
+∓ the signature: the failed replica's half of the average, through the filter.
 
 Healing. A failed replica keeps its parity against the healthy ones. At the end of each
 healing window (KMXHLR × WINDOW) the window's mean level ν̂ is tested between "normal
@@ -51,10 +56,19 @@ from numba import njit
 from finds.navigator.kernels import ANGLE
 
 ISOLATION_Z = 3.0
-OFFSET_TIME_S = 30.0  # time constant of the parity offsets' running mean
+N_STEP_HYP = 14  # signature rows 0..13: a unit step of input h / output h − 6
+# rows N_STEP_HYP + i: output i's average driven by a dual set's measured parity, e₁/2
+N_HYP = N_STEP_HYP + 8
 WARM_UP_S = 2.0  # the offsets' first estimate, before any decision
 HEAL_VARIANCE_RATIO = 4.0  # a healed replica's parity variance is below this × normal
+# a healed replica moves: the mean square of its tick-to-tick change is at least this × a
+# healthy one's noise part, 2σ²(1 − a) (a null or a hardover is frozen, and may read like
+# a healthy replica while the true value is near zero or near the stop)
+FROZEN_RATIO = 0.1
+MOVE_S = 0.25  # running-mean time of an input replica's movement (frozen: a null, hardover)
 GROSS_OFFSET_S = 2.0  # running-mean time of the input parity offsets (gross failures)
+GROSS_NOMINAL = 9.0  # an input parity with λ₁ below this (3σ) is nominal
+LIMITED_SCORE = 1.0e6  # a single output at its stop limit for a WINDOW: a certain failure
 
 # per-channel float state columns
 (
@@ -65,8 +79,14 @@ GROSS_OFFSET_S = 2.0  # running-mean time of the input parity offsets (gross fai
     D_HEAL_SUM,  # healing window: Σ (p − o)
     D_HEAL_N,  # samples in the healing window
     D_HEAL_SQ,  # healing window: Σ (p − o)²
-) = range(7)
-N_DSTATE = 7
+    D_SLOW,  # an input's parity: the mean of every sample while healthy (its healing offset)
+    D_SLOW_N,  # samples in it
+    D_RAW_PREV,  # healing: the failed replica's previous sample
+    D_HEAL_DD,  # healing window: Σ (z − z₋₁)², the replica's own movement
+    D_MOVE,  # an input replica's movement: running mean of (z − z₋₁)² over MOVE_S
+    D_LIMITED,  # a single output replica: ticks in a row at its stop limit
+) = range(13)
+N_DSTATE = 13
 
 # per-channel integer layout of the rings: w (whitened parity), p (raw parity − offset)
 # type-level rings of the averaged innovation: r/s and 1/s
@@ -144,7 +164,7 @@ def _glr_scan(ring: np.ndarray, count: int, head: int, n_window: int, a: float, 
 def signature_restart(slot: int, use, sig_dx, sig_db, sig_acc, sig_age) -> None:
     """Start the signature of onset slot ``slot`` afresh (a window boundary) for every
     hypothesis in use; the others stay inactive."""
-    for h in range(sig_dx.shape[0]):
+    for h in range(N_STEP_HYP):
         if not use[h]:
             for sl in range(sig_age.shape[1]):
                 sig_age[h, sl] = -1
@@ -161,22 +181,31 @@ def signature_restart(slot: int, use, sig_dx, sig_db, sig_acc, sig_age) -> None:
 @njit(cache=True)
 def signature_step(
     Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual, residual_var, n_used, dt,
-    sig_dx, sig_db, sig_acc, sig_age, tmp,
+    sig_dx, sig_db, sig_acc, sig_age, tmp, drive, iring, icount, ihead,
 ) -> None:  # fmt: skip
     """Propagate every active failure signature through this tick's filter step.
 
-    Hypothesis h < 6: a unit bias on the active input h; h ≥ 6: a unit shift of output
-    h − 6's average (a single replica's failure, or all replicas' at once). Δx̂, Δb̂ are the
-    estimate's response: Δx̂ ← Φ Δx̂ + B_d Δb̂ (+ G_h dt for an input), then for each
+    Hypothesis h < 6: a unit bias on the active input h; 6 ≤ h < 14: a unit shift of output
+    h − 6's average (a single replica's failure, or all replicas' at once); h = 14 + i: the
+    shift of dual output i's average by ``drive[0, i]`` = e₁/2, half the first replica's
+    measured parity (slot 0 only: its failure's effect whatever its shape). Δx̂, Δb̂ are
+    the estimate's response: Δx̂ ← Φ Δx̂ + B_d Δb̂ (+ G_h dt for an input), then for each
     scalar update i the innovation's signature g = D − H_i Δx̂ − Δb̂_own and
-    Δx̂ += K_x g, Δb̂ += K_b g. The accumulators are Σ g r/s and Σ g²/s.
+    Δx̂ += K_x g, Δb̂ += K_b g. The accumulators are Σ g r/s and Σ g²/s; the parity-driven
+    rows push each tick's into ``iring`` row 14 + i instead.
     """
     nf = Phi.shape[0]
     nb = Bd.shape[1]
     for h in range(sig_dx.shape[0]):
+        driven = h >= N_STEP_HYP
+        own = h - N_STEP_HYP if driven else h - 6
         for sl in range(sig_dx.shape[1]):
-            if sig_age[h, sl] < 0:
+            if sig_age[h, sl] < 0 or (driven and sl > 0):
                 continue
+            if driven:
+                sig_acc[h, 0, 0] = 0.0
+                sig_acc[h, 0, 1] = 0.0
+            d_own = drive[0, own] if driven else 1.0
             dx = sig_dx[h, sl]
             db = sig_db[h, sl]
             for i in range(nf):
@@ -191,7 +220,7 @@ def signature_step(
             for i in range(8):
                 if not math.isfinite(residual[i]) or residual_var[i] <= 0.0:
                     continue
-                g = 1.0 if (h >= 6 and i == h - 6) else 0.0
+                g = d_own if (h >= 6 and i == own) else 0.0
                 for k in range(nf):
                     g -= H[i, k] * dx[k]
                 jb = bias_of_meas[i]
@@ -204,6 +233,14 @@ def signature_step(
                 sig_acc[h, sl, 0] += g * residual[i] / residual_var[i]
                 sig_acc[h, sl, 1] += g * g / residual_var[i]
             sig_age[h, sl] += 1
+            if driven:
+                r = N_STEP_HYP + own
+                L = iring.shape[1]
+                ihead[r] = (ihead[r] + 1) % L
+                iring[r, ihead[r], 0] = sig_acc[h, 0, 0]
+                iring[r, ihead[r], 1] = sig_acc[h, 0, 1]
+                if icount[r] < L:
+                    icount[r] += 1
 
 
 @njit(cache=True)
@@ -225,32 +262,52 @@ def _best_signature(h: int, max_age: int, sig_acc, sig_age):
 
 
 @njit(cache=True)
-def _gross_input(t_m, n, total, meas, valid, healthy, ch_type, sigma2, thr, dstate, dt, stat):
+def _gross_input(
+    t_m, n, total, meas, valid, healthy, ch_type, sigma2, noise2, thr, dstate, dt, stat
+):  # fmt: skip
     """Single-sample parity test of an input type's replicas for gross failures (hardover,
     null, large jumps), before they corrupt the filter. The parity's offset (the replicas'
     relative bias, misalignment times the body rates, scale factors) is tracked by a
     running mean of ``GROSS_OFFSET_S``; the test is λ₁ = (p − o)²/var p against the Bayes
     threshold. Isolation: with three or more replicas the largest λ₁; with two (p₁ = −p₂)
-    the replica whose sample jumped most since the last tick. Returns (score λ₁ − thr,
-    channel, ν̂, σ) with score ≤ 0 when there is no decision; ``stat`` receives each tested
-    replica's (λ₁, ν̂, σ)."""
+    the replica whose sample jumped most since the last tick its parity was nominal
+    (λ₁ ≤ ``GROSS_NOMINAL``), unless exactly one of them is frozen (its movement below
+    ``FROZEN_RATIO`` × 2σ² of its white noise ``noise2``: a null or a hardover, which
+    jumps only once and may cross the threshold only later, when the true value moves).
+    Returns (score λ₁ − thr, channel, ν̂, σ) with score ≤ 0 when there is no decision;
+    ``stat`` receives each tested replica's (λ₁, ν̂, σ)."""
     best_s, best_c, best_nu, best_sd, best_jump = 0.0, -1, 0.0, 0.0, -1.0
     var_p = sigma2 * n / (n - 1)
     k = GROSS_OFFSET_S / dt
+    n_frozen = 0
+    frozen = -1
     for c in range(meas.shape[0]):
         if ch_type[c] != t_m or not valid[c] or not healthy[c]:
             continue
         p = meas[c] - (total - meas[c]) / (n - 1)
         st = dstate[c]
+        d = meas[c] - st[D_RAW_PREV]
+        st[D_RAW_PREV] = meas[c]
+        st[D_MOVE] += (d * d - st[D_MOVE]) * min(1.0, dt / MOVE_S)
+        if st[D_OFFSET_N] >= WARM_UP_S / dt and st[D_MOVE] < FROZEN_RATIO * 2.0 * noise2:
+            n_frozen += 1
+            frozen = c
+        st[D_SLOW] += (p - st[D_SLOW]) / (st[D_SLOW_N] + 1.0)
+        st[D_SLOW_N] += 1.0
+        # the jump since the replica's last sample with a nominal parity: a failure that
+        # crosses the threshold only some ticks after its onset is still a jump
         jump = abs(meas[c] - st[D_PREV]) if st[D_HAS_PREV] > 0.5 else 0.0
-        st[D_PREV] = meas[c]
-        st[D_HAS_PREV] = 1.0
         if st[D_OFFSET_N] < WARM_UP_S / dt:
+            st[D_PREV] = meas[c]
+            st[D_HAS_PREV] = 1.0
             st[D_OFFSET] += (p - st[D_OFFSET]) / (st[D_OFFSET_N] + 1.0)
             st[D_OFFSET_N] += 1.0
             continue
         e = p - st[D_OFFSET]
         lam = e * e / var_p
+        if lam <= GROSS_NOMINAL:
+            st[D_PREV] = meas[c]
+            st[D_HAS_PREV] = 1.0
         _record(stat, c, lam, e, math.sqrt(var_p))
         if lam <= thr:
             st[D_OFFSET] += e / (k + 1.0)
@@ -261,10 +318,63 @@ def _gross_input(t_m, n, total, meas, valid, healthy, ch_type, sigma2, thr, dsta
                 best_s, best_c, best_nu, best_sd = lam - thr, c, e, math.sqrt(var_p)
         elif lam - thr > best_s:
             best_s, best_c, best_nu, best_sd = lam - thr, c, e, math.sqrt(var_p)
+    if n == 2 and best_c >= 0 and n_frozen == 1:
+        best_c = frozen
     if n == 2 and best_c >= 0:
         # the level of the jumped replica: its parity's sign as seen from it
         best_nu = meas[best_c] - (total - meas[best_c]) - dstate[best_c, D_OFFSET]
     return best_s, best_c, best_nu, best_sd
+
+
+@njit(cache=True)
+def _heal_window(st, e: float, z: float, n_window: float):
+    """Accumulate a failed replica's healing window: its parity e less offset and its own
+    sample z. At the window's end returns (True, level, spread, movement) and restarts:
+    the mean and variance of e, and the mean square of z's tick-to-tick change."""
+    if st[D_HEAL_N] > 0.0:
+        d = z - st[D_RAW_PREV]
+        st[D_HEAL_DD] += d * d
+    st[D_RAW_PREV] = z
+    st[D_HEAL_SUM] += e
+    st[D_HEAL_SQ] += e * e
+    st[D_HEAL_N] += 1.0
+    if st[D_HEAL_N] < n_window:
+        return False, 0.0, 0.0, 0.0
+    level = st[D_HEAL_SUM] / st[D_HEAL_N]
+    spread = st[D_HEAL_SQ] / st[D_HEAL_N] - level * level
+    movement = st[D_HEAL_DD] / max(st[D_HEAL_N] - 1.0, 1.0)
+    st[D_HEAL_SUM] = 0.0
+    st[D_HEAL_SQ] = 0.0
+    st[D_HEAL_N] = 0.0
+    st[D_HEAL_DD] = 0.0
+    return True, level, spread, movement
+
+
+@njit(cache=True)
+def _heal_input(t_m, n, total, meas, valid, healthy, ch_type, sigma2, noise2, prm, dstate):
+    """Healing of an isolated input replica (phase 0): its parity against the mean of the
+    healthy replicas, less its mean while it was healthy (the gross test's 2-s offset may
+    have absorbed a failure the signature test declared later), averaged over the healing
+    window (``prm[4]`` ticks). At the window's end it is readmitted, as a standby, when the
+    mean is a normal bias (below (BTHRSH + FTHRSH)/2) and the spread is below
+    ``HEAL_VARIANCE_RATIO`` times the parity's variance (which carries the relative
+    misalignment and scale factor, ``sigma2``), and the replica is not frozen (its own
+    movement at least ``FROZEN_RATIO`` × 2σ² of its white noise ``noise2``: a nulled gyro
+    reads like a healthy one in straight flight). Returns (channel or −1, level, σ)."""
+    var_p = sigma2 * (n + 1) / n
+    for c in range(meas.shape[0]):
+        if ch_type[c] != t_m or healthy[c] or not valid[c]:
+            continue
+        st = dstate[c]
+        e = meas[c] - total / n - st[D_SLOW]
+        done, level, spread, movement = _heal_window(st, e, meas[c], prm[4])
+        if not done:
+            continue
+        small = abs(level) < 0.5 * (prm[2] + prm[3])
+        moving = movement >= FROZEN_RATIO * 2.0 * noise2
+        if small and spread < HEAL_VARIANCE_RATIO * var_p and moving:
+            return c, level, math.sqrt(var_p / prm[4])
+    return -1, 0.0, 0.0
 
 
 @njit(cache=True)
@@ -302,6 +412,14 @@ def detect_tick(
     dt: float,
     out: np.ndarray,
     stat: np.ndarray,
+    Phi: np.ndarray,
+    Bd: np.ndarray,
+    H: np.ndarray,
+    bias_of_meas: np.ndarray,
+    sig_dx: np.ndarray,
+    sig_db: np.ndarray,
+    drive: np.ndarray,
+    tmp: np.ndarray,
 ) -> int:
     """One tick of the detectors.
 
@@ -320,18 +438,36 @@ def detect_tick(
     returns the number of actions (0 or 1): one change per tick. ``stat`` (channels + 3, 4)
     receives every watched hypothesis' (λ, ν̂, σ_ν, isolation λ): a replica's in its
     channel's row, the simultaneous failure of MLS type k (0 azimuth .. 2 range) in row
-    channels + k; the isolation λ is a dual output replica's one-sided z² of the averaged
-    innovation's step (NaN otherwise).
+    channels + k; the isolation λ is a dual output replica's one-sided z² of the isolation
+    test (NaN otherwise).
+
+    Dual isolation (phase 1) tests "replica 1 failed" against "replica 2 failed" on the
+    filter's innovations along the parity-driven signature (``signature_step`` rows 14 + i,
+    ``drive`` row 0 e₁/2, row 1 the first replica's channel): D = Σ g r/s since θ, with
+    this tick's term from the propagated signature and the pre-update innovation;
+    z = D/(Σ g²/s)^½ > ``ISOLATION_Z`` names the first replica, < −``ISOLATION_Z`` the
+    second. ``out[5]`` is then ±1, the sign of the signature to remove from the estimate
+    (``sig_dx[14 + i, 1]`` holds it propagated to this tick; slot 0 is its state).
+    Without that signature (its first tick) the averaged innovation's step since θ
+    decides.
     """
     n_ch = meas.shape[0]
     n_out = 0
     out[4] = -1.0
+    out[5] = 0.0
     pre = phase == 1
     gross = phase == 0
     # the decision: the most probable failure hypothesis, if it beats "no failure"
     # (log posterior odds λ/2 − ln((1 − P)/P) > 0); a healing takes precedence
     best_score = 0.0
     healing = False
+    # phase 2 takes no decision while a dual output failure waits for its isolation: the
+    # innovations the signature tests read carry it
+    held = False
+    if phase == 2:
+        for i in range(8):
+            if drive[2, i] > 0.0:
+                held = True
     if gross:
         # the inputs' means over the healthy replicas and their running means
         for m in range(6):
@@ -357,17 +493,27 @@ def detect_tick(
                 n += 1
                 total += meas[c]
         if gross:
-            if t_m <= 6 and n >= 2 and inputs_on:
-                # the parity's variance grows with the replicas' relative misalignment and
-                # scale factor times the inputs' departure from their running means
-                base = 0 if t_m <= 3 else 3
-                dev = 0.0
-                for k in range(3):
-                    d = u_avg[base + k] - u_ema[base + k]
-                    dev += d * d * (sf_sd[m] ** 2 if base + k == m else mis_sd[m] ** 2)
+            if t_m > 6 or not inputs_on or n < 1:
+                continue
+            # the parity's variance grows with the replicas' relative misalignment and
+            # scale factor times the inputs' departure from their running means
+            base = 0 if t_m <= 3 else 3
+            dev = 0.0
+            for k in range(3):
+                d = u_avg[base + k] - u_ema[base + k]
+                dev += d * d * (sf_sd[m] ** 2 if base + k == m else mis_sd[m] ** 2)
+            c_h, level, sd_h = _heal_input(
+                t_m, n, total, meas, valid, healthy, ch_type, sigma2[m] + 2.0 * dev, sigma2[m],
+                det_prm[m], dstate,
+            )  # fmt: skip
+            if c_h >= 0 and not healing:
+                healing = True
+                _decide(out, 2.0, c_h, level, sd_h, -1.0)
+                n_out = 1
+            if n >= 2:
                 sc, c_f, nu_f, sd_f = _gross_input(
                     t_m, n, total, meas, valid, healthy, ch_type, sigma2[m] + 2.0 * dev,
-                    det_prm[m, 1], dstate, dt, stat,
+                    sigma2[m], det_prm[m, 1], dstate, dt, stat,
                 )  # fmt: skip
                 if sc > best_score and not healing:
                     best_score = sc
@@ -395,7 +541,7 @@ def detect_tick(
                 is_active = t_m > 6 or ch_rep[c] == active_input[m]
                 if ch_type[c] == t_m and valid[c] and healthy[c] and is_active and sl >= 0:
                     _record(stat, c, lam, nu, sd)
-            if lam - thr > best_score and not healing:
+            if lam - thr > best_score and not healing and not held:
                 for c in range(n_ch):
                     is_active = t_m > 6 or ch_rep[c] == active_input[m]
                     if ch_type[c] == t_m and valid[c] and healthy[c] and is_active:
@@ -408,7 +554,7 @@ def detect_tick(
             lam, nu, sd, sl = _best_signature(m, max_age, sig_acc, sig_age)
             if sl >= 0 and math.isfinite(det_prm[m, 5]):
                 _record(stat, n_ch + m - 6, lam, nu, sd)
-            if lam - det_prm[m, 5] > best_score and not healing:
+            if lam - det_prm[m, 5] > best_score and not healing and not held:
                 for c in range(n_ch):
                     if ch_type[c] == t_m and valid[c] and healthy[c]:
                         best_score = lam - det_prm[m, 5]
@@ -422,11 +568,36 @@ def detect_tick(
         best_nu = 0.0
         best_sd = 0.0
         best_age = 0
+        drive[0, m - 6] = 0.0
+        drive[1, m - 6] = -1.0
+        drive[2, m - 6] = 0.0
         for c in range(n_ch):
             if ch_type[c] != t_m or not valid[c]:
                 continue
             if healthy[c]:
                 if n < 2:
+                    # a single replica at its stop limit for a whole window (a hardover, or
+                    # a null below the range): the filter skips it and there is no parity
+                    if filter_valid[c]:
+                        dstate[c, D_LIMITED] = 0.0
+                        # a gross jump, on its first sample, before it reaches the estimate:
+                        # the predicted innovation alone (phase 2's current-tick onset, ahead)
+                        r, v = residual[m - 6], residual_var[m - 6]
+                        if math.isfinite(r) and v > 0.0 and not healing:
+                            lam1 = r * r / v
+                            if lam1 - thr > best_score:
+                                best_score = lam1 - thr
+                                _decide(out, 1.0, c, r, math.sqrt(v), -1.0)
+                                out[5] = 0.0
+                                n_out = 1
+                        continue
+                    dstate[c, D_LIMITED] += 1.0
+                    at_limit = dstate[c, D_LIMITED] >= window_ticks
+                    if at_limit and not healing and best_score < LIMITED_SCORE:
+                        best_score = LIMITED_SCORE
+                        _decide(out, 1.0, c, np.nan, np.nan, -1.0)
+                        out[5] = 0.0
+                        n_out = 1
                     continue
                 others = (total - meas[c]) / (n - 1)
                 var_p = sigma2[m] * n / (n - 1)
@@ -446,33 +617,31 @@ def detect_tick(
                 st[D_OFFSET] += (p - st[D_OFFSET]) / (st[D_OFFSET_N] + 1.0)
                 st[D_OFFSET_N] += 1.0
                 continue
-            # then it follows the parity delayed by the estimation window
+            # then the mean of every parity sample, delayed by the estimation window
             L = pring.shape[1]
             if wcount[c] >= n_win and healthy[c]:
                 old = pring[c, (whead[c] - n_win + 1) % L] + st[D_OFFSET]
-                k = min(st[D_OFFSET_N], OFFSET_TIME_S / dt)
-                st[D_OFFSET] += (old - st[D_OFFSET]) / (k + 1.0)
+                st[D_OFFSET] += (old - st[D_OFFSET]) / (st[D_OFFSET_N] + 1.0)
                 st[D_OFFSET_N] += 1.0
             e = p - st[D_OFFSET]
             if not healthy[c]:
                 # healing: the failed replica's mean level over the healing window
-                st[D_HEAL_SUM] += e
-                st[D_HEAL_SQ] += e * e
-                st[D_HEAL_N] += 1.0
-                if st[D_HEAL_N] >= det_prm[m, 4]:
-                    level = st[D_HEAL_SUM] / st[D_HEAL_N]
-                    spread = st[D_HEAL_SQ] / st[D_HEAL_N] - level * level
-                    st[D_HEAL_SUM] = 0.0
-                    st[D_HEAL_SQ] = 0.0
-                    st[D_HEAL_N] = 0.0
-                    # readmitted when its level is a normal bias and its noise normal
+                done, level, spread, movement = _heal_window(st, e, meas[c], det_prm[m, 4])
+                if done:
+                    # readmitted when its level is a normal bias, its noise normal and it is
+                    # not frozen (a null, a hardover)
                     normal = spread < HEAL_VARIANCE_RATIO * var_p
                     small = abs(level) < 0.5 * (det_prm[m, 2] + det_prm[m, 3])
-                    if small and normal and not healing:
+                    moving = movement >= FROZEN_RATIO * 2.0 * (1.0 - a) * sigma2[m]
+                    if small and normal and moving and not healing:
                         healing = True
                         _decide(out, 2.0, c, level, math.sqrt(var_p / det_prm[m, 4]), -1.0)
                         n_out = 1
                 continue
+            if n == 2 and drive[1, m - 6] < 0.0:
+                # the first replica's parity: half of it is in the average if it failed
+                drive[0, m - 6] = 0.5 * e
+                drive[1, m - 6] = c
             w = e - a * st[D_PREV] if st[D_HAS_PREV] > 0.5 else e
             st[D_PREV] = e
             st[D_HAS_PREV] = 1.0
@@ -492,16 +661,20 @@ def detect_tick(
             # for the history, the isolation evidence: the averaged innovation's step
             # since θ, independent of the parity (z₁ + z₂ against z₁ − z₂); the replica
             # whose parity jump has the step's sign gets its one-sided λ, z², the other 0
-            sr, si = _innovation_step(iring, icount[m], ihead[m], m, best_age)
-            if si > 0.0:
-                z = sr / math.sqrt(si)
+            z = _isolation_z(
+                m, best_age, residual, residual_var, iring, icount, ihead, Phi, Bd, H,
+                bias_of_meas, sig_dx, sig_db, sig_age, drive, tmp,
+            )  # fmt: skip
+            first = int(drive[1, m - 6])
+            if math.isfinite(z) and first >= 0:
                 for c in range(n_ch):
                     if ch_type[c] == t_m and valid[c] and healthy[c] and stat[c, 0] >= 0.0:
-                        stat[c, 3] = z * z if (stat[c, 1] > 0.0) == (z > 0.0) else 0.0
+                        stat[c, 3] = z * z if (c == first) == (z > 0.0) else 0.0
         if best_c < 0 or best_l - thr <= best_score or healing:
             continue
         failed = best_c
         sl_out = -1.0
+        sign = 0.0  # a dual output's parity-driven signature to remove: ±1
         limited = -1  # a replica at its stop limit (the filter already skips it)
         n_limited = 0
         for c in range(n_ch):
@@ -514,23 +687,76 @@ def detect_tick(
                 best_nu = -best_nu
             failed = limited
         elif n == 2 and t_m >= 7:
-            # p₁ = −p₂: the averaged innovation's step since θ says which replica moved
-            sr, si = _innovation_step(iring, icount[m], ihead[m], m, best_age)
-            if si <= 0.0:
-                continue
-            mu = sr / si
-            if abs(mu) * math.sqrt(si) < ISOLATION_Z:
+            # p₁ = −p₂: the filter's innovations along the failure's effect say which
+            z = _isolation_z(
+                m, best_age, residual, residual_var, iring, icount, ihead, Phi, Bd, H,
+                bias_of_meas, sig_dx, sig_db, sig_age, drive, tmp,
+            )  # fmt: skip
+            first = int(drive[1, m - 6])
+            if not math.isfinite(z) or first < 0 or abs(z) < ISOLATION_Z:
+                drive[2, m - 6] = 1.0
                 continue  # detected, not yet isolated: wait
-            # the channel whose parity jump has the sign of the innovation's step
-            if (mu > 0.0) != (best_nu > 0.0):
+            failed = first
+            if z < 0.0:
                 for c in range(n_ch):
-                    if ch_type[c] == t_m and valid[c] and healthy[c] and c != best_c:
+                    if ch_type[c] == t_m and valid[c] and healthy[c] and c != first:
                         failed = c
+            if failed != best_c:
                 best_nu = -best_nu
+            row = N_STEP_HYP + m - 6
+            if sig_age[row, 0] >= 0:
+                # the estimate carries ±(the signature propagated to this tick, in slot 1)
+                sign = 1.0 if z > 0.0 else -1.0
+                for k in range(sig_dx.shape[2]):
+                    sig_dx[row, 1, k] = tmp[k]
         best_score = best_l - thr
         _decide(out, 1.0, failed, best_nu, best_sd, sl_out)
+        out[5] = sign
         n_out = 1
     return n_out
+
+
+@njit(cache=True)
+def _isolation_z(
+    m, best_age, r_pre, v_pre, iring, icount, ihead, Phi, Bd, H, bias_of_meas, sig_dx, sig_db,
+    sig_age, drive, tmp,
+) -> float:  # fmt: skip
+    """z of "the first replica of dual output type m failed" against "the second" since
+    the onset ``best_age`` ticks ago: D/√S, D = Σ g r/s, S = Σ g²/s along the parity-driven
+    signature (ticks before this one from ``iring`` row 14 + i, this one from the signature
+    propagated to it, Δx̂⁻ = Φ Δx̂ + B_d Δb̂ left in ``tmp``, and the pre-update innovation).
+    Without that signature (its first tick), the averaged innovation's step since θ,
+    Σ(r/s)/√Σ(1/s), signed for the first replica. NaN when there is nothing to test."""
+    i0 = m - 6
+    row = N_STEP_HYP + i0
+    if sig_age[row, 0] < 0:
+        sr, si = _innovation_step(iring, icount[m], ihead[m], m, best_age)
+        if si <= 0.0:
+            return np.nan
+        return sr / math.sqrt(si) * (1.0 if drive[0, i0] >= 0.0 else -1.0)
+    nf = sig_dx.shape[2]
+    sr, si = _innovation_step(iring, icount[row], ihead[row], row, best_age - 1)
+    dx = sig_dx[row, 0]
+    db = sig_db[row, 0]
+    for i in range(nf):
+        acc = 0.0
+        for k in range(nf):
+            acc += Phi[i, k] * dx[k]
+        for j in range(db.shape[0]):
+            acc += Bd[i, j] * db[j]
+        tmp[i] = acc
+    if math.isfinite(r_pre[i0]) and v_pre[i0] > 0.0:
+        g = drive[0, i0]
+        for k in range(nf):
+            g -= H[i0, k] * tmp[k]
+        jb = bias_of_meas[i0]
+        if jb >= 0:
+            g -= db[jb]
+        sr += g * r_pre[i0] / v_pre[i0]
+        si += g * g / v_pre[i0]
+    if si <= 0.0:
+        return np.nan
+    return sr / math.sqrt(si)
 
 
 @njit(cache=True)

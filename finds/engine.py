@@ -736,17 +736,22 @@ def _detect(
     # single replica (replicated outputs are watched by their parity)
     inputs_on = nav_prm[ns.N_DET_INPUTS] > 0.5
     for h in range(14):
-        sig_use[h] = (
-            inputs_on if h < 6 else (n_used[h - 6] == 1 or (6 <= h <= 8 and n_used[h - 6] >= 2))
-        )
+        # a replicated MLS type's signature only when its simultaneous failure is watched
+        common = 6 <= h <= 8 and n_used[h - 6] >= 2 and math.isfinite(det_prm[h, 5])
+        sig_use[h] = inputs_on if h < 6 else (n_used[h - 6] == 1 or common)
         if not sig_use[h]:
             for sl in range(sig_age.shape[1]):
                 sig_age[h, sl] = -1
     # a dual output's parity-driven signature (its isolation and its effect on the
-    # estimate) runs while the filter averages exactly two of its replicas
+    # estimate) runs while the filter averages exactly two of its replicas and their parity
+    # is suspect (λ above WATCH_LAMBDA this tick): before that its drive is noise
     for i in range(8):
         h = dt_mod.N_STEP_HYP + i
-        sig_use[h] = n_used[i] == 2
+        suspect = False
+        for c in range(ch_type.shape[0]):
+            if ch_type[c] == i + 7 and stat[c, 0] > dt_mod.WATCH_LAMBDA:
+                suspect = True
+        sig_use[h] = n_used[i] == 2 and suspect
         if not sig_use[h]:
             sig_age[h, 0] = -1
         elif sig_age[h, 0] < 0:

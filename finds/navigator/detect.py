@@ -56,6 +56,7 @@ from numba import njit
 from finds.navigator.kernels import ANGLE
 
 ISOLATION_Z = 3.0
+WATCH_LAMBDA = 9.0  # a dual output's parity-driven signature runs while its λ is above this
 N_STEP_HYP = 14  # signature rows 0..13: a unit step of input h / output h − 6
 # rows N_STEP_HYP + i: output i's average driven by a dual set's measured parity, e₁/2
 N_HYP = N_STEP_HYP + 8

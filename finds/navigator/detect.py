@@ -658,10 +658,12 @@ def detect_tick(
                 best_nu = nu
                 best_sd = sd
                 best_age = age
+        z = np.nan
+        first = -1
         if n == 2 and t_m >= 7 and best_c >= 0:
-            # for the history, the isolation evidence: the averaged innovation's step
-            # since θ, independent of the parity (z₁ + z₂ against z₁ − z₂); the replica
-            # whose parity jump has the step's sign gets its one-sided λ, z², the other 0
+            # the isolation test (the decision below and the history): the filter's
+            # innovations, independent of the parity (z₁ + z₂ against z₁ − z₂); the replica
+            # its sign names gets the one-sided λ z², the other 0
             z = _isolation_z(
                 m, best_age, residual, residual_var, iring, icount, ihead, Phi, Bd, H,
                 bias_of_meas, sig_dx, sig_db, sig_age, drive, tmp,
@@ -688,12 +690,8 @@ def detect_tick(
                 best_nu = -best_nu
             failed = limited
         elif n == 2 and t_m >= 7:
-            # p₁ = −p₂: the filter's innovations along the failure's effect say which
-            z = _isolation_z(
-                m, best_age, residual, residual_var, iring, icount, ihead, Phi, Bd, H,
-                bias_of_meas, sig_dx, sig_db, sig_age, drive, tmp,
-            )  # fmt: skip
-            first = int(drive[1, m - 6])
+            # p₁ = −p₂: the filter's innovations along the failure's effect say which (z
+            # above; ``tmp`` still holds the signature it propagated)
             if not math.isfinite(z) or first < 0 or abs(z) < ISOLATION_Z:
                 drive[2, m - 6] = 1.0
                 continue  # detected, not yet isolated: wait

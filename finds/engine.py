@@ -557,6 +557,7 @@ def _apply_detection(
             dstate[k, dt_mod.D_HEAL_SQ] = 0.0
             dstate[k, dt_mod.D_HEAL_DD] = 0.0
             dstate[k, dt_mod.D_LIMITED] = 0.0
+            dstate[k, dt_mod.D_SINCE] = 0.0
     icount[h] = 0
     obs[_DESC_FAILURE_LEVEL] = nu * _NAV_TYPE_OUT[h]
     obs[_DESC_FAILURE_LEVEL_SD] = out[3] * _NAV_TYPE_OUT[h]
@@ -668,7 +669,7 @@ def _detector_sigma2(det_sig, yhat, sigma2):
 def _screen(
     phase, t, dt, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, input_comp,
     nav_prm, det_prm, det_sig, z, z_valid, n_used, u_now, u_prev, yhat, bh, bias_of_meas,
-    residual_var, r_pre, v_pre, r_var, xh, Pb, V, bias_type, bias_var, sigma2, dstate, wring,
+    residual_var, r_pre, v_pre, y_pre, r_var, xh, Pb, V, bias_type, bias_var, sigma2, dstate, wring,
     wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
     gate_count, window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat, ws, wsV, drive,
 ):  # fmt: skip
@@ -679,6 +680,8 @@ def _screen(
     skips, is a failure to detect), the averages the filter's ``valid``."""
     for i in range(8):
         r_pre[i] = np.nan
+        # the predicted output with its bias estimate, whether the filter uses it or not
+        y_pre[i] = yhat[i] + (bh[bias_of_meas[i]] if bias_of_meas[i] >= 0 else 0.0)
         if math.isfinite(residual_var[i]):
             v_pre[i] = residual_var[i]  # the last innovation variance the filter had
         if z_valid[i] and math.isfinite(v_pre[i]) and v_pre[i] > 0.0:
@@ -699,8 +702,8 @@ def _screen(
         _detector_sigma2(det_sig, yhat, sigma2)
         n_act = dt_mod.detect_tick(
             t, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, sigma2,
-            det_sig[1], r_pre, v_pre, det_prm, dstate, wring, wcount, whead, pring, iring,
-            icount, ihead, sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5,
+            det_sig[1], r_pre, v_pre, y_pre, det_prm, dstate, wring, wcount, whead, pring,
+            iring, icount, ihead, sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5,
             phase, det_sig[2], det_sig[3], u_avg, u_ema, dt, out, stat, ws[1], wsV[0], ws[6][:8],
             bias_of_meas, sig_dx, sig_db, drive, ws[8][1],
         )  # fmt: skip
@@ -782,7 +785,7 @@ def _detect(
     _detector_sigma2(det_sig, yhat, sigma2)
     n_act = dt_mod.detect_tick(
         t, meas, valid, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], residual,
-        residual_var, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
+        residual_var, yhat, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
         sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, 2, det_sig[2],
         det_sig[3], u_avg, u_ema, dt, out, stat, ws[1], wsV[0], ws[6][:8], bias_of_meas, sig_dx,
         sig_db, drive, ws[8][1],
@@ -1078,6 +1081,7 @@ def _fly_kernel(
     hyp_stat = np.full((n_ch + 3, 4), np.nan)
     rf_prev = np.full(n_ch, np.nan)
     r_pre = np.zeros(8)
+    y_pre = np.zeros(8)
     v_pre = np.full(8, np.nan)
     u_avg = np.zeros(6)
     u_ema = np.zeros(12)  # running means of the inputs, then "initialised" flags
@@ -1555,13 +1559,14 @@ def _fly_kernel(
             truth_nav[9] = wind[0]
             truth_nav[10] = wind[1]
             # an output at its stop limit (eq. 8) says only "beyond": the filter skips it
-            # (the airspeed sits at SLIMAS' 100 kt floor in the rollout)
+            # (the airspeed sits at SLIMAS' 100 kt floor in the rollout; the radar
+            # altimeter has no limiter, but its hardover reads SLIMRA, never a height)
             # and replicas beyond navigator.max_redundancy are not the navigator's
             for c in range(n_ch):
                 used = ch_rep[c] <= max_redundancy
                 det_valid[c] = valid[c] and used
                 nav_valid[c] = det_valid[c]
-                limited = ch_type[c] >= 7 and ch_i[c, sk.CI_LIMITER] == 1
+                limited = ch_type[c] >= 7
                 if limited and (meas[c] <= ch_f[c, sk.CF_LO] or meas[c] >= ch_f[c, sk.CF_HI]):
                     nav_valid[c] = False
             first_nav = nav_start
@@ -1573,8 +1578,8 @@ def _fly_kernel(
                 n_ev = _screen(
                     0, t, dt, meas, det_valid, nav_valid, healthy, ch_type, ch_rep, active_input,
                     input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used, u_now, u_prev,
-                    yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, r_var, xh, Pb, Vn,
-                    nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
+                    yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, y_pre, r_var, xh, Pb,
+                    Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
                     iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
                     gate_count, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
                     hyp_stat, nav_ws, nav_wsV, drive,
@@ -1597,8 +1602,8 @@ def _fly_kernel(
                         1, t, dt, meas, det_valid, nav_valid, healthy, ch_type, ch_rep,
                         active_input, input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used,
                         u_now, u_prev, yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre,
-                        r_var, xh, Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring,
-                        wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc,
+                        y_pre, r_var, xh, Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate,
+                        wring, wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc,
                         sig_age, u_avg, u_ema, gate_count, window_ticks, det_out, n_ev, obs, ev_t,
                         ev_code, ev_ints, ev_f, hyp_stat, nav_ws, nav_wsV, drive,
                     )  # fmt: skip

@@ -284,3 +284,115 @@ def test_a_frozen_replica_is_not_readmitted_until_it_moves_again():
     heals = _heals(r)
     assert [(h[1], h[2]) for h in heals] == [(7, 1)]
     assert 150.0 <= heals[0][0] <= 156.0 + 1e-9
+
+
+def test_parity_denies_an_input_level_its_replicas_do_not_show():
+    """The active input's signature level ν̂ against its parity's running mean e (less the
+    mean while healthy): denied when the parity is nominal, |e| ≤ 3σ_e, while |ν̂| ≥ 6σ_e.
+    Hand values: one sample's variance 0.02 (m/s²)², averaged by 20 (PARITY_S = 0.5 s at
+    20 Hz), so σ_e = 0.0316 without misalignment."""
+    dt = 0.05
+    dstate = np.zeros((1, detect.N_DSTATE))
+    dstate[0, detect.D_SLOW_N] = 100.0
+    dstate[0, detect.D_SLOW] = 0.2
+    var_w = 0.02
+
+    def denies(e, nu, var_dev=0.0):
+        dstate[0, detect.D_PAR] = 0.2 + e
+        return detect._parity_denies(0, nu, var_w, var_dev, dt, dstate)
+
+    sd = np.sqrt(var_w * dt / (2 * detect.PARITY_S))
+    assert sd == pytest.approx(0.0316, abs=1e-4)
+    assert denies(0.0, 1.0)  # the replicas agree: not this input
+    assert denies(0.02, -1.0)
+    assert not denies(1.0, 1.0)  # the parity shows the failure
+    assert not denies(-1.0, -1.0)
+    assert not denies(0.5, 1.0)  # a step fit overshooting a ramp's current value
+    assert not denies(-0.5, 1.0)  # the parity moved: the signature test decides
+    # the margins: |e| = 3σ and |ν̂| = 6σ
+    assert denies(3 * sd - 1e-6, 1.0)
+    assert not denies(3 * sd + 1e-6, 1.0)
+    assert denies(0.0, 6 * sd + 1e-6)
+    assert not denies(0.0, 6 * sd - 1e-6)  # a small level is the signature test's
+    # the misalignment's part widens the margin, unaveraged
+    assert not denies(0.0, 1.0, var_dev=0.1)
+    # no decision before the running means exist
+    dstate[0, detect.D_SLOW_N] = 5.0
+    assert not denies(0.0, 1.0)
+
+
+def test_gross_output_isolation_names_the_replica_off_the_prediction():
+    """A dual output set: replica c is isolated by the prediction when its deviation alone
+    is a detection (d² > thr·s) and the other's is nominal (d² ≤ 9 s), s = v + σ²/2 (v the
+    average's innovation variance). Hand values on the radar altimeter (type 14): σ² =
+    0.09 m², v = 0.145 m², so s = 0.19 m²; thr = 20."""
+    ch_type = np.array([14, 14], dtype=np.int64)
+    valid = np.ones(2, dtype=np.bool_)
+    healthy = np.ones(2, dtype=np.bool_)
+    y_pre = np.zeros(8)
+    y_pre[7] = 10.0
+    v_pre = np.full(8, np.nan)
+    v_pre[7] = 0.145
+    s = 0.145 + 0.5 * 0.09
+
+    def iso(z1, z2, v=v_pre):
+        meas = np.array([z1, z2])
+        return detect._gross_output(13, 2, meas, valid, healthy, ch_type, y_pre, v, 0.09, 20.0)
+
+    assert iso(10000.0, 10.1) == 0  # a hardover on replica 1
+    assert iso(9.9, 10000.0) == 1
+    assert iso(10.0 + np.sqrt(20 * s) + 1e-6, 10.0) == 0  # just a detection
+    assert iso(10.0 + np.sqrt(20 * s) - 1e-6, 10.0) == -1  # just not
+    assert iso(13.0, 7.0) == -1  # both off: the filter took half of it in
+    assert iso(13.0, 10.0 + np.sqrt(9 * s) + 1e-6) == -1  # the other is not nominal
+    healthy[1] = False
+    assert iso(10000.0, 10.0) == -1  # one replica left: nothing to compare
+    healthy[1] = True
+    # never used by the filter yet (v NaN): one replica's σ² alone
+    assert iso(10.0 + np.sqrt(20 * 0.09) + 1e-6, 10.0, np.full(8, np.nan)) == 0
+
+
+def _study(sensor, mode, replicas, seed):
+    from pipelines import detection as pdet
+
+    base = compose([*SAMPLE, "navigator=matched"])
+    return pdet.one(base, sensor, mode, replicas, seed)
+
+
+@pytest.mark.parametrize("seed", [2, 13])
+def test_dual_range_ramp_is_not_taken_for_an_accelerometer(seed):
+    """pipelines.detection's dual MLS range ramp (10σ of the normal bias in 10 s), seeds
+    whose filter was pulled enough for the accel y signature test to declare the active
+    accelerometer (ν̂ ≈ −2 m/s²) while its replicas agreed to 0.14 m/s²; the flights then
+    aborted. The parity denies that level: range replica 1 is isolated, nothing else is
+    declared, and the aircraft lands. Tolerance: within 15 s of the onset."""
+    o = _study("mls_range", "ramp", 2, seed)
+    assert o.delay_s is not None and o.delay_s < 15.0, o
+    assert o.wrong == 0, o
+    assert o.status == "landed", o
+
+
+def test_dual_range_ramp_leaves_the_other_replica_alone_after_the_correction():
+    """Seed 12 of the same case: on the tick range replica 1 was isolated and the estimate
+    corrected, the single-replica test of the one left read the correction's residual
+    error as a step (−8 m) and declared it too. Onsets within a WINDOW after a
+    reconfiguration are not tested: only replica 1 is declared."""
+    o = _study("mls_range", "ramp", 2, 12)
+    assert o.delay_s is not None and o.wrong == 0, o
+    assert o.status == "landed", o
+
+
+@pytest.mark.parametrize("replicas", [1, 2])
+def test_radar_altimeter_hardover_is_caught_at_its_stop(replicas):
+    """A radar-altimeter hardover reads SLIMRA (10 000 m). That is above HRADAR, so the
+    filter ignores it and its innovations never see it. Seed 19 of pipelines.detection
+    was missed in both sets. A dual set now isolates it by the prediction on its onset
+    tick; a single replica sits at its stop for a WINDOW (1 s) and is declared then."""
+    o = _study("radar_altimeter", "hardover", replicas, 19)
+    assert o.delay_s is not None, o
+    assert o.wrong == 0, o
+    if replicas == 2:
+        assert o.delay_s <= 0.05, o
+        assert o.status == "landed", o
+    else:
+        assert 0.9 <= o.delay_s <= 1.1, o

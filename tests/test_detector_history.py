@@ -140,9 +140,11 @@ def test_sample_posterior_peaks_on_the_detection_tick(sample_run):
     level = _col(out, data, "mls_elevation_2_failure_level_deg")[k]
     assert level == pytest.approx(r.event_floats[k15, DESC["failure_level"]], rel=1e-9)
     # isolated: no longer a hypothesis; the other replica is watched alone by the signature
-    # test from the tick after its restart
+    # test on onsets a WINDOW (20 ticks) or more after the reconfiguration
     assert np.isnan(_col(out, data, "mls_elevation_2_posterior")[k + 1 :]).all()
-    assert np.isfinite(_col(out, data, "mls_elevation_1_posterior")[k + 2 : k + 100]).all()
+    el1 = _col(out, data, "mls_elevation_1_posterior")
+    assert np.isnan(el1[k + 1 : k + 21]).all()
+    assert np.isfinite(el1[k + 22 : k + 120]).all()
     others = np.isfinite(hyp) & (np.arange(len(t)) != k)
     assert (hyp[others] == 0.0).all()
     assert (_col(out, data, "no_failure_posterior")[others] > 0.5).all()

@@ -37,7 +37,14 @@ innovations' signature g under "replica 1"; z = Σ g r/s / (Σ g²/s)^½ since �
 normalised log-likelihood ratio of the two, and isolates when |z| exceeds
 ``ISOLATION_Z`` (until then the detection waits, and so do the signature decisions of
 phase 2, whose innovations carry the pending failure). The estimate is then corrected by
-∓ the signature: the failed replica's half of the average, through the filter.
+∓ the signature: the failed replica's half of the average, through the filter. A gross
+jump is isolated before it reaches the estimate by the filter's prediction: the replica
+whose deviation alone is a detection while the other's is nominal (``_gross_output``;
+a radar-altimeter hardover, above HRADAR, never reaches the filter's innovations).
+
+An input's signature declaration for the active replica is denied when its parity with
+the standbys is nominal while the level is large (``_parity_denies``): the innovations
+then carry another sensor's failure, a slow output ramp the filter follows for one.
 
 Healing. A failed replica keeps its parity against the healthy ones. At the end of each
 healing window (KMXHLR × WINDOW) the window's mean level ν̂ is tested between "normal
@@ -69,6 +76,8 @@ FROZEN_RATIO = 0.1
 MOVE_S = 0.25  # running-mean time of an input replica's movement (frozen: a null, hardover)
 GROSS_OFFSET_S = 2.0  # running-mean time of the input parity offsets (gross failures)
 GROSS_NOMINAL = 9.0  # an input parity with λ₁ below this (3σ) is nominal
+DENY_SIGMAS = 3.0  # an input's parity within this many σ of nominal denies a large level
+PARITY_S = 0.5  # running-mean time of an input replica's parity, for that denial
 LIMITED_SCORE = 1.0e6  # a single output at its stop limit for a WINDOW: a certain failure
 
 # per-channel float state columns
@@ -86,8 +95,10 @@ LIMITED_SCORE = 1.0e6  # a single output at its stop limit for a WINDOW: a certa
     D_HEAL_DD,  # healing window: Σ (z − z₋₁)², the replica's own movement
     D_MOVE,  # an input replica's movement: running mean of (z − z₋₁)² over MOVE_S
     D_LIMITED,  # a single output replica: ticks in a row at its stop limit
-) = range(13)
-N_DSTATE = 13
+    D_SINCE,  # an output replica: ticks since its type's last reconfiguration
+    D_PAR,  # an input replica: running mean of its parity over PARITY_S
+) = range(15)
+N_DSTATE = 15
 
 # per-channel integer layout of the rings: w (whitened parity), p (raw parity − offset)
 # type-level rings of the averaged innovation: r/s and 1/s
@@ -295,6 +306,7 @@ def _gross_input(
             frozen = c
         st[D_SLOW] += (p - st[D_SLOW]) / (st[D_SLOW_N] + 1.0)
         st[D_SLOW_N] += 1.0
+        st[D_PAR] += (p - st[D_PAR]) * min(1.0, dt / PARITY_S) if st[D_SLOW_N] > 1.0 else p
         # the jump since the replica's last sample with a nominal parity: a failure that
         # crosses the threshold only some ticks after its onset is still a jump
         jump = abs(meas[c] - st[D_PREV]) if st[D_HAS_PREV] > 0.5 else 0.0
@@ -325,6 +337,40 @@ def _gross_input(
         # the level of the jumped replica: its parity's sign as seen from it
         best_nu = meas[best_c] - (total - meas[best_c]) - dstate[best_c, D_OFFSET]
     return best_s, best_c, best_nu, best_sd
+
+
+@njit(cache=True)
+def _input_dev(m, u_avg, u_ema, mis_sd, sf_sd) -> float:
+    """The part of input type m's parity variance from the replicas' relative misalignment
+    and scale factor times the inputs' departure from their running means."""
+    base = 0 if m < 3 else 3
+    dev = 0.0
+    for k in range(3):
+        d = u_avg[base + k] - u_ema[base + k]
+        dev += d * d * (sf_sd[m] ** 2 if base + k == m else mis_sd[m] ** 2)
+    return dev
+
+
+@njit(cache=True)
+def _parity_denies(c, nu, var_white, var_dev, dt, dstate) -> bool:
+    """An input signature's level ν̂ for the active replica c, against that replica's parity
+    e with its standbys: its running mean over ``PARITY_S`` less its mean while healthy
+    (``D_SLOW``). A failure in c moves the parity. The parity denies the failure when it
+    is nominal, |e| ≤ ``DENY_SIGMAS`` σ_e (``var_white`` one sample's noise, averaged;
+    ``var_dev`` the misalignment's part, not averaged), while ν̂ is at least twice that:
+    the innovations then carry something else's failure (an output's, a slow ramp the
+    filter follows), and the replicas agree that it is not this input's. The parity is
+    not asked to match ν̂: a step fitted to a ramp's effect overshoots its current value
+    (by 2× at an accelerometer ramp's declaration). A level within twice the margin is the
+    signature test's to decide; a step younger than ``PARITY_S`` shows in e by less than
+    its level, but a step that large is the gross test's, at its onset."""
+    st = dstate[c]
+    if st[D_SLOW_N] < PARITY_S / dt:
+        return False
+    e = st[D_PAR] - st[D_SLOW]
+    var = var_white * dt / (2.0 * PARITY_S) + var_dev
+    margin = DENY_SIGMAS * math.sqrt(var)
+    return abs(e) <= margin and abs(nu) >= 2.0 * margin
 
 
 @njit(cache=True)
@@ -392,6 +438,7 @@ def detect_tick(
     gm_a: np.ndarray,
     residual: np.ndarray,
     residual_var: np.ndarray,
+    y_pre: np.ndarray,
     det_prm: np.ndarray,
     dstate: np.ndarray,
     wring: np.ndarray,
@@ -430,6 +477,9 @@ def detect_tick(
     then the predicted innovations of the averaged outputs (z̄ − ŷ) and their variances.
     2: after the update and the signatures' step, the signature detectors of the inputs and
     of single output replicas.
+
+    ``y_pre`` (phase 1) holds each output's prediction with its bias estimate, whether
+    the filter uses the output this tick or not (the gross isolation of a dual set).
 
     Per sensor type (Table 1 index t = 1..14, row t − 1): ``sigma2`` one replica's noise
     variance, ``gm_a`` its Gauss-Markov factor (0: white), ``det_prm`` (window ticks,
@@ -496,13 +546,7 @@ def detect_tick(
         if gross:
             if t_m > 6 or not inputs_on or n < 1:
                 continue
-            # the parity's variance grows with the replicas' relative misalignment and
-            # scale factor times the inputs' departure from their running means
-            base = 0 if t_m <= 3 else 3
-            dev = 0.0
-            for k in range(3):
-                d = u_avg[base + k] - u_ema[base + k]
-                dev += d * d * (sf_sd[m] ** 2 if base + k == m else mis_sd[m] ** 2)
+            dev = _input_dev(m, u_avg, u_ema, mis_sd, sf_sd)
             c_h, level, sd_h = _heal_input(
                 t_m, n, total, meas, valid, healthy, ch_type, sigma2[m] + 2.0 * dev, sigma2[m],
                 det_prm[m], dstate,
@@ -533,11 +577,23 @@ def detect_tick(
             iring[m, ihead[m], 1] = 1.0 / residual_var[m - 6]
             if icount[m] < Li:
                 icount[m] += 1
-        if phase == 2 and ((n == 1 and t_m > 6) or (t_m <= 6 and inputs_on)):
+        # a single output replica left by a reconfiguration of its type is tested on onsets
+        # a WINDOW or more after it: the estimate's correction leaves an error that the
+        # filter absorbs meanwhile, and that reads as a step at the reconfiguration
+        since = np.inf
+        if t_m > 6:
+            for c in range(n_ch):
+                if ch_type[c] == t_m and valid[c] and healthy[c]:
+                    if pre:
+                        dstate[c, D_SINCE] += 1.0
+                    since = min(since, dstate[c, D_SINCE])
+        settled = since >= window_ticks
+        if phase == 2 and ((n == 1 and t_m > 6 and settled) or (t_m <= 6 and inputs_on)):
             # a single replica, or the active input: the filter's innovations, along the
             # failure signature (input parity is not used: the replicas' relative
             # misalignment moves it by SDTM·√2 times the body rates in every manoeuvre)
-            lam, nu, sd, sl = _best_signature(m, max_age, sig_acc, sig_age)
+            age_lim = int(min(max_age, since - window_ticks))
+            lam, nu, sd, sl = _best_signature(m, age_lim, sig_acc, sig_age)
             for c in range(n_ch):
                 is_active = t_m > 6 or ch_rep[c] == active_input[m]
                 if ch_type[c] == t_m and valid[c] and healthy[c] and is_active and sl >= 0:
@@ -546,6 +602,11 @@ def detect_tick(
                 for c in range(n_ch):
                     is_active = t_m > 6 or ch_rep[c] == active_input[m]
                     if ch_type[c] == t_m and valid[c] and healthy[c] and is_active:
+                        if t_m <= 6 and n >= 2:
+                            var_w = sigma2[m] * n / (n - 1)
+                            var_d = 2.0 * _input_dev(m, u_avg, u_ema, mis_sd, sf_sd)
+                            if _parity_denies(c, nu, var_w, var_d, dt, dstate):
+                                continue
                         best_score = lam - thr
                         _decide(out, 1.0, c, nu, sd, sl)
                         n_out = 1
@@ -584,7 +645,7 @@ def detect_tick(
                         # a gross jump, on its first sample, before it reaches the estimate:
                         # the predicted innovation alone (phase 2's current-tick onset, ahead)
                         r, v = residual[m - 6], residual_var[m - 6]
-                        if math.isfinite(r) and v > 0.0 and not healing:
+                        if math.isfinite(r) and v > 0.0 and not healing and settled:
                             lam1 = r * r / v
                             if lam1 - thr > best_score:
                                 best_score = lam1 - thr
@@ -684,11 +745,21 @@ def detect_tick(
             if ch_type[c] == t_m and valid[c] and healthy[c] and not filter_valid[c]:
                 limited = c
                 n_limited += 1
+        gross_c = -1
+        if n == 2 and t_m >= 7 and n_limited != 1:
+            gross_c = _gross_output(
+                m, n_ch, meas, valid, healthy, ch_type, y_pre, residual_var, sigma2[m], thr
+            )  # fmt: skip
         if n == 2 and n_limited == 1:
             # a hardover: the replica at its stop limit is the failed one
             if limited != best_c:
                 best_nu = -best_nu
             failed = limited
+        elif n == 2 and t_m >= 7 and gross_c >= 0:
+            # a gross jump, seen before it reaches the estimate: the replica off the prediction
+            if gross_c != best_c:
+                best_nu = -best_nu
+            failed = gross_c
         elif n == 2 and t_m >= 7:
             # p₁ = −p₂: the filter's innovations along the failure's effect say which (z
             # above; ``tmp`` still holds the signature it propagated)
@@ -713,6 +784,35 @@ def detect_tick(
         out[5] = sign
         n_out = 1
     return n_out
+
+
+@njit(cache=True)
+def _gross_output(m, n_ch, meas, valid, healthy, ch_type, y_pre, v_pre, sigma2, thr) -> int:
+    """Isolation of a gross failure in a dual output set by the filter's prediction y_pre
+    (with its bias estimate), before the failure reaches the estimate: each replica's
+    deviation d = z − y_pre has the variance s = P_yy + σ² of one replica (``v_pre`` is
+    the average's, P_yy + σ²/2). Replica c is the failed one when its deviation alone is a
+    detection (d_c² > thr·s) and the other's is nominal (d² ≤ ``GROSS_NOMINAL``·s); once
+    the filter has taken half of the failure in, both deviate and this test says nothing
+    (the parity-driven signature decides then). Returns the channel, or −1."""
+    s = v_pre[m - 6] + 0.5 * sigma2 if math.isfinite(v_pre[m - 6]) else sigma2
+    if not (s > 0.0 and math.isfinite(y_pre[m - 6])):
+        return -1
+    c_bad = -1
+    n_nominal = 0
+    for c in range(n_ch):
+        if ch_type[c] != m + 1 or not valid[c] or not healthy[c]:
+            continue
+        d = meas[c] - y_pre[m - 6]
+        if ANGLE[m - 6]:
+            d = (d + math.pi) % (2.0 * math.pi) - math.pi
+        if d * d > thr * s:
+            c_bad = c if c_bad < 0 else n_ch  # two deviate: no isolation
+        elif d * d <= GROSS_NOMINAL * s:
+            n_nominal += 1
+    if c_bad < 0 or c_bad == n_ch or n_nominal != 1:
+        return -1
+    return c_bad
 
 
 @njit(cache=True)

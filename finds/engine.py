@@ -528,8 +528,9 @@ def _restart_signatures(sig_age, h):
     """After a reconfiguration the signatures of type h and of the inputs restart at the
     next window boundary: what they accumulated carried the failure now removed, and the
     inputs' hypotheses are the ones that explain any output's failure."""
-    for k in range(dt_mod.N_STEP_HYP):
-        if k < 6 or k == h:
+    ramp = dt_mod.N_RAMP_HYP + h - 6 if h >= 6 else -1
+    for k in range(dt_mod.N_HYP):
+        if k < 6 or k in (h, ramp):
             for sl in range(sig_age.shape[1]):
                 sig_age[k, sl] = -1
 
@@ -576,7 +577,9 @@ def _apply_detection(
         )
     elif out[0] == 1.0:
         healthy[c] = False
-        _remove_failure_effect(nu, int(out[4]), h, xh, bh, sig_dx, sig_db)
+        # the signature's row: the type's step, or a single output's ramp (amplitude out[7])
+        row = int(out[6]) if out[6] >= 0.0 else h
+        _remove_failure_effect(out[7], int(out[4]), row, xh, bh, sig_dx, sig_db)
         if out[5] != 0.0:
             # a dual output replica: its half of the average, through the filter so far
             row = dt_mod.N_STEP_HYP + h - 6
@@ -742,6 +745,13 @@ def _detect(
         # a replicated MLS type's signature only when its simultaneous failure is watched
         common = 6 <= h <= 8 and n_used[h - 6] >= 2 and math.isfinite(det_prm[h, 5])
         sig_use[h] = inputs_on if h < 6 else (n_used[h - 6] == 1 or common)
+        if not sig_use[h]:
+            for sl in range(sig_age.shape[1]):
+                sig_age[h, sl] = -1
+    # a single output's ramp
+    for i in range(8):
+        h = dt_mod.N_RAMP_HYP + i
+        sig_use[h] = n_used[i] == 1
         if not sig_use[h]:
             for sl in range(sig_age.shape[1]):
                 sig_age[h, sl] = -1
@@ -1075,7 +1085,7 @@ def _fly_kernel(
     iring = np.zeros((n_hyp, n_ring, 2))
     icount = np.zeros(n_hyp, dtype=np.int64)
     ihead = np.zeros(n_hyp, dtype=np.int64)
-    det_out = np.zeros(6)
+    det_out = np.zeros(8)
     # history groups 7-8: every hypothesis' (λ, ν̂, σ) this tick (a channel's row, then the
     # three MLS types' simultaneous failures), the MLS replicas' previous residuals
     hyp_stat = np.full((n_ch + 3, 4), np.nan)

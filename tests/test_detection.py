@@ -396,3 +396,17 @@ def test_radar_altimeter_hardover_is_caught_at_its_stop(replicas):
         assert o.status == "landed", o
     else:
         assert 0.9 <= o.delay_s <= 1.1, o
+
+
+@pytest.mark.parametrize(("sensor", "seed"), [("mls_range", 2), ("mls_azimuth", 11)])
+def test_single_mls_ramp_is_declared_as_a_ramp(sensor, seed):
+    """pipelines.detection's single MLS ramps (10σ of the normal bias in 10 s). The filter
+    follows a ramp with its velocity and wind states, so the step hypothesis found the
+    range ramp in 11 of 20 seeds and the azimuth ramp in 15; these two seeds not at all:
+    they aborted 31–36 s after the onset. With the ramp hypothesis the failed replica is
+    the first and only declaration, and the aircraft lands. Tolerance: declared within
+    10 s (the ramp then reaches 10σ; measured 8.5 s and 6.0 s)."""
+    o = _study(sensor, "ramp", 1, seed)
+    assert o.delay_s is not None and o.delay_s < 10.0, o
+    assert o.wrong == 0, o
+    assert o.status == "landed", o

@@ -42,6 +42,13 @@ jump is isolated before it reaches the estimate by the filter's prediction: the 
 whose deviation alone is a detection while the other's is nominal (``_gross_output``;
 a radar-altimeter hardover, above HRADAR, never reaches the filter's innovations).
 
+A single output replica has two hypotheses through the filter: a bias step (onsets at the
+window boundaries and at the current tick) and a ramp of unit slope (onsets at the
+boundaries, over every onset slot: a slow ramp's evidence grows as the cube of its age).
+The filter follows a ramp, with velocity or wind states, so a step fitted to it carries
+little evidence; the larger λ of the two decides. A ramp's reported level is its value at
+the declaration since its fitted onset; the estimate is corrected by slope × signature.
+
 An input's signature declaration for the active replica is denied when its parity with
 the standbys is nominal while the level is large (``_parity_denies``): the innovations
 then carry another sensor's failure, a slow output ramp the filter follows for one.
@@ -66,7 +73,8 @@ ISOLATION_Z = 3.0
 WATCH_LAMBDA = 9.0  # a dual output's parity-driven signature runs while its λ is above this
 N_STEP_HYP = 14  # signature rows 0..13: a unit step of input h / output h − 6
 # rows N_STEP_HYP + i: output i's average driven by a dual set's measured parity, e₁/2
-N_HYP = N_STEP_HYP + 8
+N_RAMP_HYP = N_STEP_HYP + 8  # rows N_RAMP_HYP + i: a unit-slope ramp of single output i
+N_HYP = N_RAMP_HYP + 8
 WARM_UP_S = 2.0  # the offsets' first estimate, before any decision
 HEAL_VARIANCE_RATIO = 4.0  # a healed replica's parity variance is below this × normal
 # a healed replica moves: the mean square of its tick-to-tick change is at least this × a
@@ -106,12 +114,16 @@ N_DSTATE = 15
 
 @njit(cache=True)
 def _decide(out: np.ndarray, kind: float, c: int, nu: float, sd: float, slot: float) -> None:
-    """Write a decision: (kind, channel, ν̂, σ_ν, signature slot or −1)."""
+    """Write a decision: (kind, channel, ν̂, σ_ν, signature slot or −1); ``out[6]`` the
+    signature's row (−1: the type's step), ``out[7]`` its amplitude (a ramp's slope)."""
     out[0] = kind
     out[1] = c
     out[2] = nu
     out[3] = sd
     out[4] = slot
+    if out.shape[0] > 7:
+        out[6] = -1.0
+        out[7] = nu
 
 
 @njit(cache=True)
@@ -175,8 +187,10 @@ def _glr_scan(ring: np.ndarray, count: int, head: int, n_window: int, a: float, 
 @njit(cache=True)
 def signature_restart(slot: int, use, sig_dx, sig_db, sig_acc, sig_age) -> None:
     """Start the signature of onset slot ``slot`` afresh (a window boundary) for every
-    hypothesis in use; the others stay inactive."""
-    for h in range(N_STEP_HYP):
+    hypothesis in use, steps and ramps; the others stay inactive."""
+    for h in range(N_HYP):
+        if N_STEP_HYP <= h < N_RAMP_HYP:
+            continue  # the parity-driven rows have their own start
         if not use[h]:
             for sl in range(sig_age.shape[1]):
                 sig_age[h, sl] = -1
@@ -200,7 +214,9 @@ def signature_step(
     Hypothesis h < 6: a unit bias on the active input h; 6 ≤ h < 14: a unit shift of output
     h − 6's average (a single replica's failure, or all replicas' at once); h = 14 + i: the
     shift of dual output i's average by ``drive[0, i]`` = e₁/2, half the first replica's
-    measured parity (slot 0 only: its failure's effect whatever its shape). Δx̂, Δb̂ are
+    measured parity (slot 0 only: its failure's effect whatever its shape); h = 22 + i: a
+    ramp of unit slope (per second) on single output i, (k + 1)·dt on the k-th tick after
+    its onset. Δx̂, Δb̂ are
     the estimate's response: Δx̂ ← Φ Δx̂ + B_d Δb̂ (+ G_h dt for an input), then for each
     scalar update i the innovation's signature g = D − H_i Δx̂ − Δb̂_own and
     Δx̂ += K_x g, Δb̂ += K_b g. The accumulators are Σ g r/s and Σ g²/s; the parity-driven
@@ -209,8 +225,9 @@ def signature_step(
     nf = Phi.shape[0]
     nb = Bd.shape[1]
     for h in range(sig_dx.shape[0]):
-        driven = h >= N_STEP_HYP
-        own = h - N_STEP_HYP if driven else h - 6
+        driven = N_STEP_HYP <= h < N_RAMP_HYP
+        ramp = h >= N_RAMP_HYP
+        own = h - N_STEP_HYP if driven else (h - N_RAMP_HYP if ramp else h - 6)
         for sl in range(sig_dx.shape[1]):
             if sig_age[h, sl] < 0 or (driven and sl > 0):
                 continue
@@ -218,6 +235,8 @@ def signature_step(
                 sig_acc[h, 0, 0] = 0.0
                 sig_acc[h, 0, 1] = 0.0
             d_own = drive[0, own] if driven else 1.0
+            if ramp:
+                d_own = (sig_age[h, sl] + 1) * dt
             dx = sig_dx[h, sl]
             db = sig_db[h, sl]
             for i in range(nf):
@@ -506,6 +525,8 @@ def detect_tick(
     n_out = 0
     out[4] = -1.0
     out[5] = 0.0
+    if out.shape[0] > 7:
+        out[6] = -1.0
     pre = phase == 1
     gross = phase == 0
     # the decision: the most probable failure hypothesis, if it beats "no failure"
@@ -594,10 +615,25 @@ def detect_tick(
             # misalignment moves it by SDTM·√2 times the body rates in every manoeuvre)
             age_lim = int(min(max_age, since - window_ticks))
             lam, nu, sd, sl = _best_signature(m, age_lim, sig_acc, sig_age)
+            row = m
+            slope = nu
+            level, level_sd = nu, sd
+            if t_m > 6:
+                # a single output's ramp: its slope corrects the estimate, its value at
+                # this tick is the level reported
+                rr = N_RAMP_HYP + m - 6
+                # over every onset slot: a slow ramp's evidence grows as its cube
+                ramp_lim = (sig_acc.shape[1] - 1) * window_ticks
+                ramp_lim = int(min(ramp_lim, since - window_ticks))
+                lam_r, nu_r, sd_r, sl_r = _best_signature(rr, ramp_lim, sig_acc, sig_age)
+                if lam_r > lam:
+                    span = sig_age[rr, sl_r] * dt
+                    lam, sl, row, slope = lam_r, sl_r, rr, nu_r
+                    level, level_sd = nu_r * span, sd_r * span
             for c in range(n_ch):
                 is_active = t_m > 6 or ch_rep[c] == active_input[m]
                 if ch_type[c] == t_m and valid[c] and healthy[c] and is_active and sl >= 0:
-                    _record(stat, c, lam, nu, sd)
+                    _record(stat, c, lam, level, level_sd)
             if lam - thr > best_score and not healing and not held:
                 for c in range(n_ch):
                     is_active = t_m > 6 or ch_rep[c] == active_input[m]
@@ -608,7 +644,9 @@ def detect_tick(
                             if _parity_denies(c, nu, var_w, var_d, dt, dstate):
                                 continue
                         best_score = lam - thr
-                        _decide(out, 1.0, c, nu, sd, sl)
+                        _decide(out, 1.0, c, level, level_sd, sl)
+                        out[6] = row
+                        out[7] = slope
                         n_out = 1
         elif phase == 2 and 7 <= t_m <= 9 and n >= 2:
             # a simultaneous failure of every MLS replica of this type moves the average

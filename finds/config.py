@@ -368,6 +368,9 @@ class NavigatorConfig:
     # the input (accelerometer, rate-gyro) detectors read the filter's innovations; they
     # need a filter whose error model covers the triads' errors (docs/detection.md)
     detect_inputs: bool = False
+    # a ramp hypothesis beside the step for single MLS and radar-altimeter replicas; it
+    # reads the filter's innovations too and needs a consistent filter (docs/detection.md)
+    detect_ramps: bool = False
     # replicas of each type the filter and the detectors use; 2 reproduces FINDS 3.0, 3 is
     # what the sensor suite can carry
     max_redundancy: int = 3

@@ -741,6 +741,7 @@ def _detect(
     # the signatures in use: the inputs when their detectors run, an output type seen by a
     # single replica (replicated outputs are watched by their parity)
     inputs_on = nav_prm[ns.N_DET_INPUTS] > 0.5
+    ramps_on = nav_prm[ns.N_DET_RAMPS] > 0.5
     for h in range(14):
         # a replicated MLS type's signature only when its simultaneous failure is watched
         common = 6 <= h <= 8 and n_used[h - 6] >= 2 and math.isfinite(det_prm[h, 5])
@@ -748,10 +749,11 @@ def _detect(
         if not sig_use[h]:
             for sl in range(sig_age.shape[1]):
                 sig_age[h, sl] = -1
-    # a single output's ramp
+    # a single MLS or radar-altimeter replica's ramp (outputs the filter's position,
+    # velocity and wind states follow)
     for i in range(8):
         h = dt_mod.N_RAMP_HYP + i
-        sig_use[h] = n_used[i] == 1
+        sig_use[h] = n_used[i] == 1 and dt_mod.RAMP_OUTPUT[i] and ramps_on
         if not sig_use[h]:
             for sl in range(sig_age.shape[1]):
                 sig_age[h, sl] = -1

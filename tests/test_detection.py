@@ -352,10 +352,10 @@ def test_gross_output_isolation_names_the_replica_off_the_prediction():
     assert iso(10.0 + np.sqrt(20 * 0.09) + 1e-6, 10.0, np.full(8, np.nan)) == 0
 
 
-def _study(sensor, mode, replicas, seed):
+def _study(sensor, mode, replicas, seed, *overrides):
     from pipelines import detection as pdet
 
-    base = compose([*SAMPLE, "navigator=matched"])
+    base = compose([*SAMPLE, "navigator=matched", *overrides])
     return pdet.one(base, sensor, mode, replicas, seed)
 
 
@@ -410,3 +410,10 @@ def test_single_mls_ramp_is_declared_as_a_ramp(sensor, seed):
     assert o.delay_s is not None and o.delay_s < 10.0, o
     assert o.wrong == 0, o
     assert o.status == "landed", o
+
+
+def test_the_ramp_hypothesis_is_what_finds_the_single_range_ramp():
+    """The same single range ramp (seed 2) with ``navigator.detect_ramps=false``: the step
+    hypothesis alone does not declare it within 10 s (it aborted undeclared before)."""
+    o = _study("mls_range", "ramp", 1, 2, "navigator.detect_ramps=false")
+    assert o.delay_s is None or o.delay_s > 10.0, o

@@ -18,6 +18,7 @@ detectors: true                # ICNTRL=0: detectors run with the filter (false:
 detector: glr                  # glr (FINDS' bank) | innovation_gate (the PX4/ArduPilot baseline)
 gate_sigmas: 5.0               # the baseline's innovation gate (σ)
 detect_inputs: false           # accelerometer and rate-gyro detectors (need navigator=matched)
+detect_ramps: false            # single MLS and RA replicas' ramp hypothesis (need navigator=matched)
 simultaneous_mls: false        # the PRIORJ hypotheses (docs/detection.md: their limits)
 max_redundancy: 3              # replicas per type the navigator uses (2: FINDS 3.0)
 window_s: 1.0                  # WINDOW: decision window (s)

@@ -15,3 +15,4 @@ bias_states: [accel_x, accel_y, accel_z, rate_gyro_p, rate_gyro_q, rate_gyro_r,
 bias_sd: []                     # from the sensor models (SDBLA ... SDBRA)
 initial_sd: [15.0, 15.0, 5.0, 1.5, 1.5, 1.5, 0.1, 0.1, 0.2, 0.5, 0.5]   # = SDXIC
 detect_inputs: true              # the error model covers the triads': input detectors on
+detect_ramps: true               # and the single outputs' ramp hypothesis

@@ -75,6 +75,11 @@ N_STEP_HYP = 14  # signature rows 0..13: a unit step of input h / output h − 6
 # rows N_STEP_HYP + i: output i's average driven by a dual set's measured parity, e₁/2
 N_RAMP_HYP = N_STEP_HYP + 8  # rows N_RAMP_HYP + i: a unit-slope ramp of single output i
 N_HYP = N_RAMP_HYP + 8
+# the single outputs with a ramp hypothesis: MLS azimuth, elevation, range and the radar
+# altimeter, which the filter's position, velocity and wind states follow. The airspeed's
+# and attitudes' ramps are found by the step; with Fig. 7's filter, whose attitude and
+# airspeed innovations are not white, a ramp hypothesis on them raised false alarms.
+RAMP_OUTPUT = (True, True, True, False, False, False, False, True)
 WARM_UP_S = 2.0  # the offsets' first estimate, before any decision
 HEAL_VARIANCE_RATIO = 4.0  # a healed replica's parity variance is below this × normal
 # a healed replica moves: the mean square of its tick-to-tick change is at least this × a
@@ -618,7 +623,7 @@ def detect_tick(
             row = m
             slope = nu
             level, level_sd = nu, sd
-            if t_m > 6:
+            if t_m > 6 and RAMP_OUTPUT[m - 6]:
                 # a single output's ramp: its slope corrects the estimate, its value at
                 # this tick is the level reported
                 rr = N_RAMP_HYP + m - 6

@@ -54,7 +54,8 @@ N_WINDOW = 53  # WINDOW (s)
 N_DET_INPUTS = 54  # 1: the input detectors run
 N_GATE = 55  # the baseline's innovation gate (σ); 0: the likelihood-ratio bank
 N_MAX_REDUNDANCY = 56  # replicas of a type the filter and detectors use (1..3)
-N_NAV_PRM = 57
+N_DET_RAMPS = 57  # 1: single MLS and radar-altimeter replicas have a ramp hypothesis
+N_NAV_PRM = 58
 MLS_WHITE_FLOOR = 1e-4  # white measurement variance of correlated MLS, in units of σ²
 
 # Table 1 sensor type of each filter measurement (az, el, rng, IAS, φ, θ, ψ, RA)
@@ -168,6 +169,7 @@ def navigator_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, np.ndarr
     p[N_HRADAR] = nav.radar_height_m
     p[N_WINDOW] = nav.window_s
     p[N_DET_INPUTS] = 1.0 if nav.detect_inputs else 0.0
+    p[N_DET_RAMPS] = 1.0 if nav.detect_ramps else 0.0
     p[N_GATE] = nav.gate_sigmas if nav.detector == "innovation_gate" else 0.0
     p[N_MAX_REDUNDANCY] = nav.max_redundancy
     p[N_POSBND] = nav.position_bound_m

@@ -4,7 +4,8 @@
 flies the users' guide sample (IEST=1, ``navigator=matched``: the input detectors need its
 error model) with one failure on replica 1 of each sensor type the filter uses, for each
 failure mode the type's family supports, at a time drawn uniformly in [60, 200] s per seed
-(the radar altimeter, which the filter uses only below HRADAR, in [253, 262] s). Levels:
+(the radar altimeter, which the filter uses only below HRADAR, in [253, 262] s;
+``--radar-window 60:200`` gives it the others' window, the issue's as written). Levels:
 10σ for increased noise, bias and scale factor; the family's hardover and null; a ramp
 whose slope reaches 10σ of the normal operating bias in 10 s. It prints a Markdown table:
 per type, mode and replication, the share of runs detected with the right sensor and
@@ -68,8 +69,15 @@ def failure_for(cfg: FindsConfig, sensor: str, mode: str, onset_s: float) -> Fai
     )
 
 
-def one(base: FindsConfig, sensor: str, mode: str, replicas: int, seed: int) -> Outcome:
-    lo, hi = RA_WINDOW_S if sensor == "radar_altimeter" else WINDOW_S
+def one(
+    base: FindsConfig,
+    sensor: str,
+    mode: str,
+    replicas: int,
+    seed: int,
+    ra_window: tuple[float, float] = RA_WINDOW_S,
+) -> Outcome:
+    lo, hi = ra_window if sensor == "radar_altimeter" else WINDOW_S
     onset = lo + (hi - lo) * float(streams.stream(seed, "detection-study", sensor).random())
     family = BY_NAME[sensor].family
     sensors = replace(
@@ -123,12 +131,26 @@ def _seeds(text: str) -> range:
     return range(int(lo), int(hi))
 
 
+def _window(text: str) -> tuple[float, float]:
+    lo, _, hi = text.partition(":")
+    try:
+        window = (float(lo), float(hi))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected lo:hi in seconds") from None
+    if not 0.0 <= window[0] < window[1]:
+        raise argparse.ArgumentTypeError(f"{text!r}: need 0 <= lo < hi")
+    return window
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pipelines.detection", description=__doc__)
     parser.add_argument("--seeds", type=_seeds, default=range(1, 21), help="lo:hi")
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--replicas", default="1,2,3")
     parser.add_argument("--sensors", default=",".join(TYPES))
+    parser.add_argument(
+        "--radar-window", type=_window, default=RA_WINDOW_S, help="lo:hi (s), the RA's onsets"
+    )
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args(argv)
     base = compose(
@@ -150,11 +172,13 @@ def main(argv: list[str] | None = None) -> int:
     ]
     fly(replace(base, program=replace(base.program, stop_time_s=1.0)))  # compile once
     if args.jobs <= 1:
-        outcomes = [one(base, *c) for c in cases]
+        outcomes = [one(base, *c, args.radar_window) for c in cases]
     else:
         from joblib import Parallel, delayed
 
-        outcomes = Parallel(n_jobs=args.jobs, verbose=5)(delayed(one)(base, *c) for c in cases)
+        outcomes = Parallel(n_jobs=args.jobs, verbose=5)(
+            delayed(one)(base, *c, args.radar_window) for c in cases
+        )
     print(markdown(outcomes))
     sys.stdout.flush()
     return 0

@@ -524,6 +524,24 @@ def _remove_failure_effect(nu, sl, h, xh, bh, sig_dx, sig_db):
 
 
 @njit(cache=True)
+def _turn_on_hold(det_valid, healthy, ch_type, dstate, dt, nav_valid):
+    """A replicated output still in its detectors' warm-up is not used by the filter: the
+    turn-on test at its end (finds.navigator.detect) finds a failure already present
+    before it reaches the estimate. A single replica has no warm-up."""
+    warm = dt_mod.WARM_UP_S / dt
+    for t in range(7, 15):
+        n = 0
+        for c in range(ch_type.shape[0]):
+            if ch_type[c] == t and det_valid[c] and healthy[c]:
+                n += 1
+        if n < 2:
+            continue
+        for c in range(ch_type.shape[0]):
+            if ch_type[c] == t and healthy[c] and dstate[c, dt_mod.D_OFFSET_N] < warm:
+                nav_valid[c] = False
+
+
+@njit(cache=True)
 def _restart_signatures(sig_age, h):
     """After a reconfiguration the signatures of type h and of the inputs restart at the
     next window boundary: what they accumulated carried the failure now removed, and the
@@ -577,6 +595,13 @@ def _apply_detection(
         )
     elif out[0] == 1.0:
         healthy[c] = False
+        if out[4] == dt_mod.TURN_ON_SLOT:
+            # a failure present at the turn-on: the offsets it entered restart (the healthy
+            # replicas warm up again, the failed one's stays zero for its healing)
+            for k in range(ch_type.shape[0]):
+                if ch_type[k] == st:
+                    dstate[k, dt_mod.D_OFFSET] = 0.0
+                    dstate[k, dt_mod.D_OFFSET_N] = 0.0
         # the signature's row: the type's step, or a single output's ramp (amplitude out[7])
         row = int(out[6]) if out[6] >= 0.0 else h
         _remove_failure_effect(out[7], int(out[4]), row, xh, bh, sig_dx, sig_db)
@@ -707,7 +732,8 @@ def _screen(
             t, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, sigma2,
             det_sig[1], r_pre, v_pre, y_pre, det_prm, dstate, wring, wcount, whead, pring,
             iring, icount, ihead, sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5,
-            phase, det_sig[2], det_sig[3], u_avg, u_ema, dt, out, stat, ws[1], wsV[0], ws[6][:8],
+            phase, det_sig[2], det_sig[3], det_sig[4], u_avg, u_ema, dt, out, stat, ws[1], wsV[0],
+            ws[6][:8],
             bias_of_meas, sig_dx, sig_db, drive, ws[8][1],
         )  # fmt: skip
     if n_act == 0:
@@ -799,8 +825,8 @@ def _detect(
         t, meas, valid, valid, healthy, ch_type, ch_rep, active_input, sigma2, det_sig[1], residual,
         residual_var, yhat, det_prm, dstate, wring, wcount, whead, pring, iring, icount, ihead,
         sig_acc, sig_age, window_ticks, nav_prm[ns.N_DET_INPUTS] > 0.5, 2, det_sig[2],
-        det_sig[3], u_avg, u_ema, dt, out, stat, ws[1], wsV[0], ws[6][:8], bias_of_meas, sig_dx,
-        sig_db, drive, ws[8][1],
+        det_sig[3], det_sig[4], u_avg, u_ema, dt, out, stat, ws[1], wsV[0], ws[6][:8],
+        bias_of_meas, sig_dx, sig_db, drive, ws[8][1],
     )  # fmt: skip
     if n_act == 0:
         return n_ev
@@ -1581,6 +1607,8 @@ def _fly_kernel(
                 limited = ch_type[c] >= 7
                 if limited and (meas[c] <= ch_f[c, sk.CF_LO] or meas[c] >= ch_f[c, sk.CF_HI]):
                     nav_valid[c] = False
+            if det_run and nav_on and not on_ground and nav_prm[ns.N_GATE] <= 0.0:
+                _turn_on_hold(det_valid, healthy, ch_type, dstate, dt, nav_valid)
             first_nav = nav_start
             for k in range(hyp_stat.shape[0]):
                 hyp_stat[k, 0] = np.nan

@@ -417,3 +417,48 @@ def test_the_ramp_hypothesis_is_what_finds_the_single_range_ramp():
     hypothesis alone does not declare it within 10 s (it aborted undeclared before)."""
     o = _study("mls_range", "ramp", 1, 2, "navigator.detect_ramps=false")
     assert o.delay_s is None or o.delay_s > 10.0, o
+
+
+def test_turn_on_pair_names_the_replica_off_the_prediction_before_the_filter_used_it():
+    """A dual set whose warm-up offset failed the turn-on test: the replica farther from
+    the prediction on the first warm-up tick (D_FIRST), when d₁² − d₂² > 9 s. Hand values:
+    σ² = 0.09 m²; the filter never used the type (v NaN), so s = 2σ² = 0.18 m²."""
+    ch_type = np.array([14, 14], dtype=np.int64)
+    valid = np.ones(2, dtype=np.bool_)
+    healthy = np.ones(2, dtype=np.bool_)
+    dstate = np.zeros((2, detect.N_DSTATE))
+    v = np.full(8, np.nan)
+
+    def pair(d1, d2, v=v):
+        dstate[0, detect.D_FIRST], dstate[1, detect.D_FIRST] = d1, d2
+        return detect._turn_on_pair(13, 2, valid, healthy, ch_type, v, 0.09, dstate)
+
+    assert pair(3.0, 0.1) == 0  # a 10σ bias on replica 1
+    assert pair(-0.2, -27.0) == 1  # a null on replica 2, 27 m above the ground
+    bound = np.sqrt(9 * 0.18)
+    assert pair(bound + 1e-6, 0.0) == 0
+    assert pair(bound - 1e-6, 0.0) == -1  # not enough to say which
+    assert pair(1.5, -1.5) == -1  # the prediction is between them
+    # once the filter has used the type, s = σ² + (v − σ²/2)
+    v_used = np.full(8, np.nan)
+    v_used[7] = 0.5
+    assert pair(np.sqrt(9 * 0.545) - 1e-6, 0.0, v_used) == -1
+    assert pair(np.sqrt(9 * 0.545) + 1e-6, 0.0, v_used) == 0
+
+
+@pytest.mark.parametrize(("mode", "seed"), [("bias", 3), ("null", 1)])
+def test_a_failure_present_when_the_radar_altimeter_comes_into_coverage(mode, seed):
+    """The issue's onset window as written, [60, 200] s, for a dual radar altimeter: the
+    failure is there before the RA's coverage (about 252 s). The warm-up took it for the
+    replicas' normal offset (bias: 0 of 20 detected; null: the filter took the average in,
+    31 wrong declarations and every flight aborted). Now the filter holds the pair during
+    the 2-s warm-up, whose end tests the offset against the normal relative bias: replica 1
+    is declared then, nothing else, and the aircraft lands."""
+    from pipelines import detection as pdet
+
+    base = compose([*SAMPLE, "navigator=matched"])
+    o = pdet.one(base, "radar_altimeter", mode, 2, seed, (60.0, 200.0))
+    assert o.delay_s is not None, o
+    assert 250.0 <= o.onset_s + o.delay_s <= 256.0, o
+    assert o.wrong == 0, o
+    assert o.status == "landed", o

@@ -92,6 +92,7 @@ GROSS_NOMINAL = 9.0  # an input parity with λ₁ below this (3σ) is nominal
 DENY_SIGMAS = 3.0  # an input's parity within this many σ of nominal denies a large level
 PARITY_S = 0.5  # running-mean time of an input replica's parity, for that denial
 LIMITED_SCORE = 1.0e6  # a single output at its stop limit for a WINDOW: a certain failure
+TURN_ON_SLOT = -2.0  # a decision's slot for a failure found by the turn-on test
 
 # per-channel float state columns
 (
@@ -110,8 +111,9 @@ LIMITED_SCORE = 1.0e6  # a single output at its stop limit for a WINDOW: a certa
     D_LIMITED,  # a single output replica: ticks in a row at its stop limit
     D_SINCE,  # an output replica: ticks since its type's last reconfiguration
     D_PAR,  # an input replica: running mean of its parity over PARITY_S
-) = range(15)
-N_DSTATE = 15
+    D_FIRST,  # an output replica: its deviation from the prediction on its first warm-up tick
+) = range(16)
+N_DSTATE = 16
 
 # per-channel integer layout of the rings: w (whitened parity), p (raw parity − offset)
 # type-level rings of the averaged innovation: r/s and 1/s
@@ -479,6 +481,7 @@ def detect_tick(
     phase: int,
     mis_sd: np.ndarray,
     sf_sd: np.ndarray,
+    bias2: np.ndarray,
     u_avg: np.ndarray,
     u_ema: np.ndarray,
     dt: float,
@@ -673,6 +676,7 @@ def detect_tick(
         best_nu = 0.0
         best_sd = 0.0
         best_age = 0
+        turn_c, turn_l, turn_o, turn_sd = -1, 0.0, 0.0, 0.0
         drive[0, m - 6] = 0.0
         drive[1, m - 6] = -1.0
         drive[2, m - 6] = 0.0
@@ -716,11 +720,27 @@ def detect_tick(
                 p = (p + math.pi) % (2.0 * math.pi) - math.pi
             st = dstate[c]
             warm = WARM_UP_S / dt
-            if st[D_OFFSET_N] < warm:
+            if st[D_OFFSET_N] < warm and healthy[c]:
                 # warm-up: the offset is the running mean of every sample so far, and no
                 # decision is taken on this replica yet
+                if st[D_OFFSET_N] == 0.0:
+                    # before the filter has taken this set in: for the turn-on isolation
+                    d = meas[c] - y_pre[m - 6]
+                    if ANGLE[m - 6]:
+                        d = (d + math.pi) % (2.0 * math.pi) - math.pi
+                    st[D_FIRST] = d
                 st[D_OFFSET] += (p - st[D_OFFSET]) / (st[D_OFFSET_N] + 1.0)
                 st[D_OFFSET_N] += 1.0
+                if st[D_OFFSET_N] >= warm:
+                    # the turn-on test: the offset against the replicas' normal relative
+                    # bias (and the warm-up mean's noise, Gauss-Markov-correlated)
+                    var_o = bias2[m] * n / (n - 1) + var_p * min(
+                        1.0, (1.0 + a) / ((1.0 - a) * warm)
+                    )
+                    lam_o = st[D_OFFSET] ** 2 / var_o
+                    if lam_o > thr and lam_o > turn_l:
+                        turn_l, turn_c = lam_o, c
+                        turn_o, turn_sd = st[D_OFFSET], math.sqrt(var_o)
                 continue
             # then the mean of every parity sample, delayed by the estimation window
             L = pring.shape[1]
@@ -762,6 +782,21 @@ def detect_tick(
                 best_nu = nu
                 best_sd = sd
                 best_age = age
+        if turn_c >= 0 and not healing and best_score < LIMITED_SCORE:
+            # a failure present when the type's detectors started: with three or more
+            # replicas the largest offset; with two, the replica off the prediction
+            failed = turn_c
+            if n == 2:
+                failed = _turn_on_pair(
+                    m, n_ch, valid, healthy, ch_type, residual_var, sigma2[m], dstate
+                )
+                if failed >= 0 and failed != turn_c:
+                    turn_o = -turn_o
+            if failed >= 0:
+                best_score = LIMITED_SCORE
+                _decide(out, 1.0, failed, turn_o, turn_sd, TURN_ON_SLOT)
+                out[5] = 0.0
+                n_out = 1
         z = np.nan
         first = -1
         if n == 2 and t_m >= 7 and best_c >= 0:
@@ -856,6 +891,33 @@ def _gross_output(m, n_ch, meas, valid, healthy, ch_type, y_pre, v_pre, sigma2, 
     if c_bad < 0 or c_bad == n_ch or n_nominal != 1:
         return -1
     return c_bad
+
+
+@njit(cache=True)
+def _turn_on_pair(m, n_ch, valid, healthy, ch_type, v_pre, sigma2, dstate) -> int:
+    """The failed replica of a dual output set whose offset failed the turn-on test: the
+    one farther from the prediction on the first warm-up tick (``D_FIRST``, before the
+    filter took the pair's average in), when d₁² − d₂² exceeds ``ISOLATION_Z``² times the
+    deviation's variance s = P_yy + σ² (P_yy from the last innovation variance, or σ²
+    when the filter has not used the type yet). Returns the channel, or −1."""
+    s = 2.0 * sigma2
+    if math.isfinite(v_pre[m - 6]):
+        s = sigma2 + max(v_pre[m - 6] - 0.5 * sigma2, 0.0)
+    c1, c2 = -1, -1
+    for c in range(n_ch):
+        if ch_type[c] == m + 1 and valid[c] and healthy[c]:
+            if c1 < 0:
+                c1 = c
+            else:
+                c2 = c
+    if c2 < 0:
+        return -1
+    g = (dstate[c1, D_FIRST] ** 2 - dstate[c2, D_FIRST] ** 2) / s
+    if g > ISOLATION_Z**2:
+        return c1
+    if g < -(ISOLATION_Z**2):
+        return c2
+    return -1
 
 
 @njit(cache=True)

@@ -204,8 +204,9 @@ def detector_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, float]:
     BTHRSH, FTHRSH, healing ticks, λ threshold of a simultaneous MLS failure) in SI; per
     type one replica's noise variance (row 0; the airspeed's relative to the speed when its
     noise is multiplicative, flagged negative), Gauss-Markov factor (row 1, 0 for white
-    noise), and for the inputs misalignment and scale-factor σ (rows 2-3); 1 if the
-    detectors run).
+    noise), for the inputs misalignment and scale-factor σ (rows 2-3), for the outputs one
+    replica's normal-bias variance σ_b² (row 4, the turn-on test); 1 if the detectors
+    run).
 
     The threshold is the Bayes decision against "no failure" with prior P = PRIORI:
     λ/2 > ln((1 − P)/P)."""
@@ -223,7 +224,7 @@ def detector_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, float]:
         det[m, 4] = max(1, round(nav.healing_windows * nav.window_s / dt))
     # row 0: variance, row 1: Gauss-Markov factor a, rows 2-3 (inputs): misalignment σ (rad)
     # and scale-factor σ (fraction) of one replica
-    sig = np.zeros((4, 14))
+    sig = np.zeros((5, 14))
     for base, section in ((0, s.accelerometer), (3, s.rate_gyro)):
         sig[2, base : base + 3] = max(section.misalignment_sd_deg) * DEG
         sig[3, base : base + 3] = np.asarray(section.scale_factor_sd_percent[:3]) / 100.0
@@ -233,6 +234,10 @@ def detector_arrays(cfg: FindsConfig) -> tuple[np.ndarray, np.ndarray, float]:
     sig[0, 9] = -((s.airspeed.noise_sd_percent[0] / 100.0) ** 2)
     sig[0, 10:13] = (np.asarray(s.attitude_gyro.noise_sd_deg[:3]) * DEG) ** 2
     sig[0, 13] = s.radar_altimeter.noise_sd_m[0] ** 2
+    sig[4, 6:9] = (np.asarray(s.mls.bias_sd[:3]) * np.array([DEG, DEG, 1.0])) ** 2
+    sig[4, 9] = s.airspeed.bias_sd_mps[0] ** 2
+    sig[4, 10:13] = (np.asarray(s.attitude_gyro.bias_sd_deg[:3]) * DEG) ** 2
+    sig[4, 13] = s.radar_altimeter.bias_sd_m[0] ** 2
     if not s.mls.white_noise:
         sig[1, 6:9] = math.exp(-(s.mls.sample_time_s or dt) / s.mls.noise_correlation_time_s)
     on = 1.0 if (cfg.program.navigator and nav.detectors) else 0.0

@@ -577,6 +577,11 @@ def _apply_detection(
             dstate[k, dt_mod.D_HEAL_DD] = 0.0
             dstate[k, dt_mod.D_LIMITED] = 0.0
             dstate[k, dt_mod.D_SINCE] = 0.0
+            if out[0] == 1.0 and out[4] == dt_mod.TURN_ON_SLOT:
+                # a failure present at the turn-on: the offsets it entered restart (the
+                # healthy replicas warm up again, the failed one's stays zero for healing)
+                dstate[k, dt_mod.D_OFFSET] = 0.0
+                dstate[k, dt_mod.D_OFFSET_N] = 0.0
     icount[h] = 0
     obs[_DESC_FAILURE_LEVEL] = nu * _NAV_TYPE_OUT[h]
     obs[_DESC_FAILURE_LEVEL_SD] = out[3] * _NAV_TYPE_OUT[h]
@@ -595,13 +600,6 @@ def _apply_detection(
         )
     elif out[0] == 1.0:
         healthy[c] = False
-        if out[4] == dt_mod.TURN_ON_SLOT:
-            # a failure present at the turn-on: the offsets it entered restart (the healthy
-            # replicas warm up again, the failed one's stays zero for its healing)
-            for k in range(ch_type.shape[0]):
-                if ch_type[k] == st:
-                    dstate[k, dt_mod.D_OFFSET] = 0.0
-                    dstate[k, dt_mod.D_OFFSET_N] = 0.0
         # the signature's row: the type's step, or a single output's ramp (amplitude out[7])
         row = int(out[6]) if out[6] >= 0.0 else h
         _remove_failure_effect(out[7], int(out[4]), row, xh, bh, sig_dx, sig_db)

@@ -67,7 +67,7 @@ import math
 import numpy as np
 from numba import njit
 
-from finds.navigator.kernels import ANGLE
+from finds.navigator.kernels import ANGLE, wrap
 
 ISOLATION_Z = 3.0
 WATCH_LAMBDA = 9.0  # a dual output's parity-driven signature runs while its λ is above this
@@ -128,9 +128,8 @@ def _decide(out: np.ndarray, kind: float, c: int, nu: float, sd: float, slot: fl
     out[2] = nu
     out[3] = sd
     out[4] = slot
-    if out.shape[0] > 7:
-        out[6] = -1.0
-        out[7] = nu
+    out[6] = -1.0
+    out[7] = nu
 
 
 @njit(cache=True)
@@ -533,8 +532,6 @@ def detect_tick(
     n_out = 0
     out[4] = -1.0
     out[5] = 0.0
-    if out.shape[0] > 7:
-        out[6] = -1.0
     pre = phase == 1
     gross = phase == 0
     # the decision: the most probable failure hypothesis, if it beats "no failure"
@@ -717,7 +714,7 @@ def detect_tick(
                 var_p = sigma2[m] * (n + 1) / n
             p = meas[c] - others
             if t_m == 7 or t_m == 8 or 11 <= t_m <= 13:  # angles: wrap the parity
-                p = (p + math.pi) % (2.0 * math.pi) - math.pi
+                p = wrap(p)
             st = dstate[c]
             warm = WARM_UP_S / dt
             if st[D_OFFSET_N] < warm and healthy[c]:
@@ -726,9 +723,7 @@ def detect_tick(
                 if st[D_OFFSET_N] == 0.0:
                     # before the filter has taken this set in: for the turn-on isolation
                     d = meas[c] - y_pre[m - 6]
-                    if ANGLE[m - 6]:
-                        d = (d + math.pi) % (2.0 * math.pi) - math.pi
-                    st[D_FIRST] = d
+                    st[D_FIRST] = wrap(d) if ANGLE[m - 6] else d
                 st[D_OFFSET] += (p - st[D_OFFSET]) / (st[D_OFFSET_N] + 1.0)
                 st[D_OFFSET_N] += 1.0
                 if st[D_OFFSET_N] >= warm:
@@ -865,6 +860,16 @@ def detect_tick(
 
 
 @njit(cache=True)
+def _replica_var(v_avg: float, sigma2: float, unused: float) -> float:
+    """One dual replica's deviation variance from the prediction, P_yy + σ², from the
+    average's innovation variance v = P_yy + σ²/2; ``unused`` when the filter has not used
+    the type yet (v NaN)."""
+    if not math.isfinite(v_avg):
+        return unused
+    return sigma2 + max(v_avg - 0.5 * sigma2, 0.0)
+
+
+@njit(cache=True)
 def _gross_output(m, n_ch, meas, valid, healthy, ch_type, y_pre, v_pre, sigma2, thr) -> int:
     """Isolation of a gross failure in a dual output set by the filter's prediction y_pre
     (with its bias estimate), before the failure reaches the estimate: each replica's
@@ -873,7 +878,7 @@ def _gross_output(m, n_ch, meas, valid, healthy, ch_type, y_pre, v_pre, sigma2, 
     detection (d_c² > thr·s) and the other's is nominal (d² ≤ ``GROSS_NOMINAL``·s); once
     the filter has taken half of the failure in, both deviate and this test says nothing
     (the parity-driven signature decides then). Returns the channel, or −1."""
-    s = v_pre[m - 6] + 0.5 * sigma2 if math.isfinite(v_pre[m - 6]) else sigma2
+    s = _replica_var(v_pre[m - 6], sigma2, sigma2)
     if not (s > 0.0 and math.isfinite(y_pre[m - 6])):
         return -1
     c_bad = -1
@@ -883,7 +888,7 @@ def _gross_output(m, n_ch, meas, valid, healthy, ch_type, y_pre, v_pre, sigma2, 
             continue
         d = meas[c] - y_pre[m - 6]
         if ANGLE[m - 6]:
-            d = (d + math.pi) % (2.0 * math.pi) - math.pi
+            d = wrap(d)
         if d * d > thr * s:
             c_bad = c if c_bad < 0 else n_ch  # two deviate: no isolation
         elif d * d <= GROSS_NOMINAL * s:
@@ -900,9 +905,7 @@ def _turn_on_pair(m, n_ch, valid, healthy, ch_type, v_pre, sigma2, dstate) -> in
     filter took the pair's average in), when d₁² − d₂² exceeds ``ISOLATION_Z``² times the
     deviation's variance s = P_yy + σ² (P_yy from the last innovation variance, or σ²
     when the filter has not used the type yet). Returns the channel, or −1."""
-    s = 2.0 * sigma2
-    if math.isfinite(v_pre[m - 6]):
-        s = sigma2 + max(v_pre[m - 6] - 0.5 * sigma2, 0.0)
+    s = _replica_var(v_pre[m - 6], sigma2, 2.0 * sigma2)
     c1, c2 = -1, -1
     for c in range(n_ch):
         if ch_type[c] == m + 1 and valid[c] and healthy[c]:
@@ -992,7 +995,7 @@ def gate_tick(
             if ch_type[c] == m + 7 and valid[c] and healthy[c]:
                 d = abs(meas[c] - yhat[m])
                 if ANGLE[m]:
-                    d = abs((meas[c] - yhat[m] + math.pi) % (2.0 * math.pi) - math.pi)
+                    d = abs(wrap(meas[c] - yhat[m]))
                 if d > far:
                     far, far_c = d, c
         if far_c >= 0:

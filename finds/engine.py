@@ -695,9 +695,10 @@ def _detector_sigma2(det_sig, yhat, sigma2):
 def _screen(
     phase, t, dt, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, input_comp,
     nav_prm, det_prm, det_sig, z, z_valid, n_used, u_now, u_prev, yhat, bh, bias_of_meas,
-    residual_var, r_pre, v_pre, y_pre, r_var, xh, Pb, V, bias_type, bias_var, sigma2, dstate, wring,
-    wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
-    gate_count, window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat, ws, wsV, drive,
+    residual_var, r_pre, v_pre, y_pre, r_var, xh, Pt, Pb, V, bias_type, bias_var, sigma2, dstate,
+    wring, wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg,
+    u_ema, gate_count, window_ticks, out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f, stat, ws, wsV,
+    drive,
 ):  # fmt: skip
     """The parity detectors and healers ahead of the filter: phase 0 the inputs' gross
     failures before the propagation, phase 1 the outputs before the update. A replica
@@ -717,6 +718,18 @@ def _screen(
             if bias_of_meas[i] >= 0:
                 r -= bh[bias_of_meas[i]]
             r_pre[i] = r
+    _detector_sigma2(det_sig, yhat, sigma2)
+    if phase == 1:
+        # an output the filter does not use this tick while its sensors read (a set in its
+        # turn-on hold): the variance the average's innovation would have, P_yy + σ²/2
+        for i in range(8):
+            if z_valid[i]:
+                continue
+            for c in range(ch_type.shape[0]):
+                if ch_type[c] == i + 7 and det_valid[c] and healthy[c]:
+                    p_yy = nk.predicted_var(ws[6][i], bias_of_meas[i], Pt, V, Pb, wsV[1][0])
+                    v_pre[i] = p_yy + 0.5 * sigma2[6 + i]
+                    break
     if nav_prm[ns.N_GATE] > 0.0 and phase == 0:
         return n_ev  # the baseline gates the outputs only
     if phase == 1 and nav_prm[ns.N_GATE] > 0.0:
@@ -725,7 +738,6 @@ def _screen(
             nav_prm[ns.N_GATE], window_ticks, gate_count, out,
         )  # fmt: skip
     else:
-        _detector_sigma2(det_sig, yhat, sigma2)
         n_act = dt_mod.detect_tick(
             t, meas, det_valid, valid, healthy, ch_type, ch_rep, active_input, sigma2,
             det_sig[1], r_pre, v_pre, y_pre, det_prm, dstate, wring, wcount, whead, pring,
@@ -1616,8 +1628,8 @@ def _fly_kernel(
                 n_ev = _screen(
                     0, t, dt, meas, det_valid, nav_valid, healthy, ch_type, ch_rep, active_input,
                     input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used, u_now, u_prev,
-                    yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, y_pre, r_var, xh, Pb,
-                    Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
+                    yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, y_pre, r_var, xh, Pt,
+                    Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
                     iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
                     gate_count, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
                     hyp_stat, nav_ws, nav_wsV, drive,
@@ -1640,7 +1652,7 @@ def _fly_kernel(
                         1, t, dt, meas, det_valid, nav_valid, healthy, ch_type, ch_rep,
                         active_input, input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used,
                         u_now, u_prev, yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre,
-                        y_pre, r_var, xh, Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate,
+                        y_pre, r_var, xh, Pt, Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate,
                         wring, wcount, whead, pring, iring, icount, ihead, sig_dx, sig_db, sig_acc,
                         sig_age, u_avg, u_ema, gate_count, window_ticks, det_out, n_ev, obs, ev_t,
                         ev_code, ev_ints, ev_f, hyp_stat, nav_ws, nav_wsV, drive,

@@ -419,31 +419,61 @@ def test_the_ramp_hypothesis_is_what_finds_the_single_range_ramp():
     assert o.delay_s is None or o.delay_s > 10.0, o
 
 
-def test_turn_on_pair_names_the_replica_off_the_prediction_before_the_filter_used_it():
-    """A dual set whose warm-up offset failed the turn-on test: the replica farther from
-    the prediction on the first warm-up tick (D_FIRST), when d₁² − d₂² > 9 s. Hand values:
-    σ² = 0.09 m²; the filter never used the type (v NaN), so s = 2σ² = 0.18 m²."""
-    ch_type = np.array([14, 14], dtype=np.int64)
-    valid = np.ones(2, dtype=np.bool_)
-    healthy = np.ones(2, dtype=np.bool_)
-    dstate = np.zeros((2, detect.N_DSTATE))
-    v = np.full(8, np.nan)
+def _glr_matrix(x, var_own, p_yy, j):
+    """The turn-on GLR of "replica j failed" by the covariance matrix, C = A I + B 11ᵀ:
+    (gᵀC⁻¹x)² / gᵀC⁻¹g, ν̂ = gᵀC⁻¹x / gᵀC⁻¹g with g the unit vector of j."""
+    n = len(x)
+    C = var_own * np.eye(n) + p_yy * np.ones((n, n))
+    g = np.eye(n)[j]
+    ci = np.linalg.inv(C)
+    num, den = g @ ci @ np.asarray(x), g @ ci @ g
+    return num * num / den, num / den, 1.0 / np.sqrt(den)
 
-    def pair(d1, d2, v=v):
-        dstate[0, detect.D_FIRST], dstate[1, detect.D_FIRST] = d1, d2
-        return detect._turn_on_pair(13, 2, valid, healthy, ch_type, v, 0.09, dstate)
 
-    assert pair(3.0, 0.1) == 0  # a 10σ bias on replica 1
-    assert pair(-0.2, -27.0) == 1  # a null on replica 2, 27 m above the ground
-    bound = np.sqrt(9 * 0.18)
-    assert pair(bound + 1e-6, 0.0) == 0
-    assert pair(bound - 1e-6, 0.0) == -1  # not enough to say which
-    assert pair(1.5, -1.5) == -1  # the prediction is between them
-    # once the filter has used the type, s = σ² + (v − σ²/2)
-    v_used = np.full(8, np.nan)
-    v_used[7] = 0.5
-    assert pair(np.sqrt(9 * 0.545) - 1e-6, 0.0, v_used) == -1
-    assert pair(np.sqrt(9 * 0.545) + 1e-6, 0.0, v_used) == 0
+def test_turn_on_test_matches_the_glr_of_the_deviations_from_the_prediction():
+    """The turn-on test on the replicas' mean deviations x_j from the prediction, with the
+    normal bias and noise A private to each and the prediction's error B common: the
+    closed form against the matrix GLR, the dual set's isolation margin λ₁ − λ₂ =
+    (x₁² − x₂²)/(A + B) > 9, and B unknown (the parity with the relative bias alone)."""
+    sigma2 = 0.09
+    A = 0.1
+    thr = 30.0
+
+    def run(x, v_pre, thr=thr):
+        n = len(x)
+        ch_type = np.full(n, 14, dtype=np.int64)
+        valid = np.ones(n, dtype=np.bool_)
+        dstate = np.zeros((n, detect.N_DSTATE))
+        dstate[:, detect.D_DEV] = x
+        return detect._turn_on_test(13, n, valid, valid.copy(), ch_type, A, v_pre, sigma2, thr,
+                                    dstate)  # fmt: skip
+
+    # the filter predicted the RA with P_yy = 0.5 m² (v = P_yy + σ²/2)
+    v_pre = 0.5 + 0.5 * sigma2
+    c, nu, sd = run([3.0, 0.1], v_pre)
+    lam1, nu1, sd1 = _glr_matrix([3.0, 0.1], A, 0.5, 0)
+    lam2, _, _ = _glr_matrix([3.0, 0.1], A, 0.5, 1)
+    assert lam1 > thr and lam1 - lam2 == pytest.approx((9.0 - 0.01) / (A + 0.5))
+    assert c == 0 and nu == pytest.approx(nu1) and sd == pytest.approx(sd1)
+    # replica 2 nulled 27 m below: the prediction names it
+    assert run([-0.2, -27.0], v_pre)[0] == 1
+    # the margin, x₁² = 9 (A + B) just above and below (λ₁ = 29.5: a threshold of 20)
+    edge = np.sqrt(9.0 * (A + 0.5))
+    assert _glr_matrix([edge, 0.0], A, 0.5, 0)[0] > 20.0
+    assert run([edge + 1e-6, 0.0], v_pre, 20.0)[0] == 0
+    assert run([edge - 1e-6, 0.0], v_pre, 20.0)[0] == 2  # failed, but undecided
+    assert run([1.5, -1.5], v_pre)[0] == 2  # the prediction halfway between them
+    # B unknown: the pair's parity alone, λ = (x₁ − x₂)²/(2A), never isolated
+    c, nu, sd = run([3.0, 0.1], np.nan)
+    assert c == 2 and nu == pytest.approx(2.9) and sd == pytest.approx(np.sqrt(2 * A))
+    assert run([0.8, -0.8], np.nan)[0] == -1  # (1.6)²/0.2 = 12.8 < thr: no failure
+    # three replicas, B unknown: the largest parity against the others' mean
+    c, nu, sd = run([3.0, 0.0, 0.1], np.nan)
+    assert c == 0 and nu == pytest.approx(2.95) and sd == pytest.approx(np.sqrt(1.5 * A))
+    # three replicas with the prediction
+    c, nu, sd = run([3.0, 0.0, 0.1], v_pre)
+    lam, nu_m, sd_m = _glr_matrix([3.0, 0.0, 0.1], A, 0.5, 0)
+    assert c == 0 and nu == pytest.approx(nu_m) and sd == pytest.approx(sd_m)
 
 
 @pytest.mark.parametrize(("mode", "seed"), [("bias", 3), ("null", 1)])

@@ -73,7 +73,8 @@ def test_bias_estimate_converges_to_the_truth():
 def test_sequential_in_place_kernels_equal_the_augmented_filter(seed):
     """The navigator's allocation-free kernels (scalar updates, diagonal R) on a problem
     with both kinds of bias: input biases (B) and output biases, each on its own
-    measurement (D a selection matrix), as in the no-fail filter."""
+    measurement (D a selection matrix), as in the no-fail filter; and each output's
+    prediction variance (the detectors' turn-on test)."""
     from finds.navigator import kernels as nk
 
     A, B, H, _, Q, R, _, _, _ = _problem(seed, m=3)
@@ -108,3 +109,8 @@ def test_sequential_in_place_kernels_equal_the_augmented_filter(seed):
         np.testing.assert_allclose(b, xa[n:], rtol=1e-8, atol=1e-9)
         np.testing.assert_allclose(Pt + V @ Pb @ V.T, Pa[:n, :n], rtol=1e-8, atol=1e-9)
         np.testing.assert_allclose(Pb, Pa[n:, n:], rtol=1e-8, atol=1e-9)
+        # each output's prediction variance, h P̃ hᵀ + S P_b Sᵀ, is [H D] P_a [H D]ᵀ
+        for i in range(p):
+            hd = np.concatenate([H[i], D[i]])
+            p_yy = nk.predicted_var(H[i], j_of_meas[i], Pt, V, Pb, S)
+            assert p_yy == pytest.approx(hd @ Pa @ hd, rel=1e-8)

@@ -111,7 +111,7 @@ TURN_ON_SLOT = -2.0  # a decision's slot for a failure found by the turn-on test
     D_LIMITED,  # a single output replica: ticks in a row at its stop limit
     D_SINCE,  # an output replica: ticks since its type's last reconfiguration
     D_PAR,  # an input replica: running mean of its parity over PARITY_S
-    D_FIRST,  # an output replica: its deviation from the prediction on its first warm-up tick
+    D_DEV,  # an output replica in its warm-up: its mean deviation from the filter's prediction
 ) = range(16)
 N_DSTATE = 16
 
@@ -673,7 +673,7 @@ def detect_tick(
         best_nu = 0.0
         best_sd = 0.0
         best_age = 0
-        turn_c, turn_l, turn_o, turn_sd = -1, 0.0, 0.0, 0.0
+        turn_on = False  # a replica's warm-up ended this tick
         drive[0, m - 6] = 0.0
         drive[1, m - 6] = -1.0
         drive[2, m - 6] = 0.0
@@ -719,23 +719,15 @@ def detect_tick(
             warm = WARM_UP_S / dt
             if st[D_OFFSET_N] < warm and healthy[c]:
                 # warm-up: the offset is the running mean of every sample so far, and no
-                # decision is taken on this replica yet
-                if st[D_OFFSET_N] == 0.0:
-                    # before the filter has taken this set in: for the turn-on isolation
-                    d = meas[c] - y_pre[m - 6]
-                    st[D_FIRST] = wrap(d) if ANGLE[m - 6] else d
+                # decision is taken on this replica yet; the filter holds the set out
+                # meanwhile, and its prediction is a reference independent of it
+                d = meas[c] - y_pre[m - 6]
+                if ANGLE[m - 6]:
+                    d = wrap(d)
+                st[D_DEV] += (d - st[D_DEV]) / (st[D_OFFSET_N] + 1.0)
                 st[D_OFFSET] += (p - st[D_OFFSET]) / (st[D_OFFSET_N] + 1.0)
                 st[D_OFFSET_N] += 1.0
-                if st[D_OFFSET_N] >= warm:
-                    # the turn-on test: the offset against the replicas' normal relative
-                    # bias (and the warm-up mean's noise, Gauss-Markov-correlated)
-                    var_o = bias2[m] * n / (n - 1) + var_p * min(
-                        1.0, (1.0 + a) / ((1.0 - a) * warm)
-                    )
-                    lam_o = st[D_OFFSET] ** 2 / var_o
-                    if lam_o > thr and lam_o > turn_l:
-                        turn_l, turn_c = lam_o, c
-                        turn_o, turn_sd = st[D_OFFSET], math.sqrt(var_o)
+                turn_on = turn_on or st[D_OFFSET_N] >= warm
                 continue
             # then the mean of every parity sample, delayed by the estimation window
             L = pring.shape[1]
@@ -777,21 +769,27 @@ def detect_tick(
                 best_nu = nu
                 best_sd = sd
                 best_age = age
-        if turn_c >= 0 and not healing and best_score < LIMITED_SCORE:
-            # a failure present when the type's detectors started: with three or more
-            # replicas the largest offset; with two, the replica off the prediction
-            failed = turn_c
-            if n == 2:
-                failed = _turn_on_pair(
-                    m, n_ch, valid, healthy, ch_type, residual_var, sigma2[m], dstate
-                )
-                if failed >= 0 and failed != turn_c:
-                    turn_o = -turn_o
-            if failed >= 0:
+        if turn_on and not healing and best_score < LIMITED_SCORE:
+            # the turn-on test: a failure present when the type's detectors started
+            var_mean = sigma2[m] * min(1.0, (1.0 + a) / ((1.0 - a) * WARM_UP_S / dt))
+            c_t, nu_t, sd_t = _turn_on_test(
+                m, n_ch, valid, healthy, ch_type, bias2[m] + var_mean, residual_var[m - 6],
+                sigma2[m], thr, dstate,
+            )  # fmt: skip
+            if 0 <= c_t < n_ch:
                 best_score = LIMITED_SCORE
-                _decide(out, 1.0, failed, turn_o, turn_sd, TURN_ON_SLOT)
+                _decide(out, 1.0, c_t, nu_t, sd_t, TURN_ON_SLOT)
                 out[5] = 0.0
                 n_out = 1
+            elif c_t == n_ch:
+                # a dual set the prediction cannot split: its offsets take the normal
+                # relative bias' mean, zero, as if known from ever so many samples (they no
+                # longer move), so that the parity carries the failure and the filter's
+                # innovations isolate it
+                for c in range(n_ch):
+                    if ch_type[c] == t_m and valid[c] and healthy[c]:
+                        dstate[c, D_OFFSET] = 0.0
+                        dstate[c, D_OFFSET_N] = np.inf
         z = np.nan
         first = -1
         if n == 2 and t_m >= 7 and best_c >= 0:
@@ -899,28 +897,51 @@ def _gross_output(m, n_ch, meas, valid, healthy, ch_type, y_pre, v_pre, sigma2, 
 
 
 @njit(cache=True)
-def _turn_on_pair(m, n_ch, valid, healthy, ch_type, v_pre, sigma2, dstate) -> int:
-    """The failed replica of a dual output set whose offset failed the turn-on test: the
-    one farther from the prediction on the first warm-up tick (``D_FIRST``, before the
-    filter took the pair's average in), when d₁² − d₂² exceeds ``ISOLATION_Z``² times the
-    deviation's variance s = P_yy + σ² (P_yy from the last innovation variance, or σ²
-    when the filter has not used the type yet). Returns the channel, or −1."""
-    s = _replica_var(v_pre[m - 6], sigma2, 2.0 * sigma2)
-    c1, c2 = -1, -1
+def _turn_on_test(m, n_ch, valid, healthy, ch_type, var_own, v_pre, sigma2, thr, dstate):
+    """The turn-on test of output type m at the end of its warm-up, on the replicas' mean
+    deviations x_j from the filter's prediction (``D_DEV``; the set was out of the filter).
+    Under "no failure" x_j = b_j + ε̄_j + η: ``var_own`` A = the normal bias' variance and
+    the warm-up mean's noise, B = P_yy the prediction's (``v_pre`` − σ²/2, the average's
+    innovation variance with the prediction's error, infinite when unknown) common to all.
+    "Replica j failed by ν" has the GLR, with C = A I + B 11ᵀ and r = B/(A + nB),
+
+    .. math::
+
+        \\lambda_j = \\frac{(x_j - r \\sum x)^2}{A (1 - r)}, \\qquad
+        \\hat\\nu_j = \\frac{x_j - r \\sum x}{1 - r}, \\qquad
+        \\sigma_\\nu^2 = \\frac{A}{1 - r}
+
+    (B → ∞: the replica's parity against the others' mean, with their relative bias). The
+    largest λ above ``thr`` is the failure; in a dual set only when it beats the other's by
+    ``ISOLATION_Z``² (λ₁ − λ₂ = (x₁² − x₂²)/(A + B): the prediction says which).
+    Returns (channel, ν̂, σ_ν): the channel −1 for no failure, ``n_ch`` for a dual set's
+    failure the prediction cannot isolate."""
+    n = 0
+    total = 0.0
     for c in range(n_ch):
         if ch_type[c] == m + 1 and valid[c] and healthy[c]:
-            if c1 < 0:
-                c1 = c
-            else:
-                c2 = c
-    if c2 < 0:
-        return -1
-    g = (dstate[c1, D_FIRST] ** 2 - dstate[c2, D_FIRST] ** 2) / s
-    if g > ISOLATION_Z**2:
-        return c1
-    if g < -(ISOLATION_Z**2):
-        return c2
-    return -1
+            n += 1
+            total += dstate[c, D_DEV]
+    if n < 2:
+        return -1, 0.0, 0.0
+    b = v_pre - 0.5 * sigma2 if math.isfinite(v_pre) else math.inf
+    r = 1.0 / n if math.isinf(b) else max(b, 0.0) / (var_own + n * max(b, 0.0))
+    c1, l1, l2, nu1 = -1, -1.0, -1.0, 0.0
+    for c in range(n_ch):
+        if ch_type[c] == m + 1 and valid[c] and healthy[c]:
+            num = dstate[c, D_DEV] - r * total
+            lam = num * num / (var_own * (1.0 - r))
+            if lam > l1:
+                l2 = l1
+                c1, l1, nu1 = c, lam, num / (1.0 - r)
+            elif lam > l2:
+                l2 = lam
+    sd = math.sqrt(var_own / (1.0 - r))
+    if l1 <= thr:
+        return -1, 0.0, 0.0
+    if n == 2 and l1 - l2 < ISOLATION_Z**2:
+        return n_ch, nu1, sd
+    return c1, nu1, sd
 
 
 @njit(cache=True)

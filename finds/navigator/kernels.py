@@ -166,6 +166,36 @@ def update_scalar(
 
 
 @njit(cache=True)
+def predicted_var(
+    h: np.ndarray, j_bias: int, Pt: np.ndarray, V: np.ndarray, Pb: np.ndarray, S: np.ndarray
+) -> float:
+    """The variance of one output's prediction error, h P̃ hᵀ + S P_b Sᵀ with
+    S = h V + e_jb (the two-stage P = P̃ + V P_b Vᵀ and the output's own bias): the
+    innovation variance without the measurement's noise. ``S`` (nb) is scratch."""
+    n = Pt.shape[0]
+    nb = V.shape[1]
+    var = 0.0
+    for i in range(n):
+        if h[i] == 0.0:
+            continue
+        acc = 0.0
+        for k in range(n):
+            acc += Pt[i, k] * h[k]
+        var += h[i] * acc
+    for j in range(nb):
+        acc = 1.0 if j == j_bias else 0.0
+        for k in range(n):
+            acc += h[k] * V[k, j]
+        S[j] = acc
+    for j in range(nb):
+        acc = 0.0
+        for k in range(nb):
+            acc += Pb[j, k] * S[k]
+        var += S[j] * acc
+    return var
+
+
+@njit(cache=True)
 def propagate_linear(
     xh: np.ndarray,
     Pt: np.ndarray,

@@ -809,6 +809,7 @@ def _detect(
             sig_age[h, 0] = 0
             sig_dx[h, 0, :] = 0.0
             sig_db[h, 0, :] = 0.0
+            sig_acc[h, 1, :] = 0.0
             icount[h] = 0
     n_cycle = sig_dx.shape[1] - 1  # the last slot is every output hypothesis' fresh onset
     if sig_tick[0] % window_ticks == 0:

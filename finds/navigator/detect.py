@@ -271,6 +271,9 @@ def signature_step(
                 sig_acc[h, sl, 1] += g * g / residual_var[i]
             sig_age[h, sl] += 1
             if driven:
+                # slot 1 of the accumulators: the sums since the signature started
+                sig_acc[h, 1, 0] += sig_acc[h, 0, 0]
+                sig_acc[h, 1, 1] += sig_acc[h, 0, 1]
                 r = N_STEP_HYP + own
                 L = iring.shape[1]
                 ihead[r] = (ihead[r] + 1) % L
@@ -798,7 +801,7 @@ def detect_tick(
             # its sign names gets the one-sided λ z², the other 0
             z = _isolation_z(
                 m, best_age, residual, residual_var, iring, icount, ihead, Phi, Bd, H,
-                bias_of_meas, sig_dx, sig_db, sig_age, drive, tmp,
+                bias_of_meas, sig_dx, sig_db, sig_acc, sig_age, drive, tmp,
             )  # fmt: skip
             first = int(drive[1, m - 6])
             if math.isfinite(z) and first >= 0:
@@ -947,7 +950,7 @@ def _turn_on_test(m, n_ch, valid, healthy, ch_type, var_own, v_pre, sigma2, thr,
 @njit(cache=True)
 def _isolation_z(
     m, best_age, r_pre, v_pre, iring, icount, ihead, Phi, Bd, H, bias_of_meas, sig_dx, sig_db,
-    sig_age, drive, tmp,
+    sig_acc, sig_age, drive, tmp,
 ) -> float:  # fmt: skip
     """z of "the first replica of dual output type m failed" against "the second" since
     the onset ``best_age`` ticks ago: D/√S, D = Σ g r/s, S = Σ g²/s along the parity-driven
@@ -963,7 +966,9 @@ def _isolation_z(
             return np.nan
         return sr / math.sqrt(si) * (1.0 if drive[0, i0] >= 0.0 else -1.0)
     nf = sig_dx.shape[2]
-    sr, si = _innovation_step(iring, icount[row], ihead[row], row, best_age - 1)
+    # every tick since the signature started: the test compares "the filter fed with
+    # replica 2" with "fed with replica 1", whatever the failure's shape and age
+    sr, si = sig_acc[row, 1, 0], sig_acc[row, 1, 1]
     dx = sig_dx[row, 0]
     db = sig_db[row, 0]
     for i in range(nf):

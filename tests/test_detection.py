@@ -434,7 +434,8 @@ def test_turn_on_test_matches_the_glr_of_the_deviations_from_the_prediction():
     """The turn-on test on the replicas' mean deviations x_j from the prediction, with the
     normal bias and noise A private to each and the prediction's error B common: the
     closed form against the matrix GLR, the dual set's isolation margin λ₁ − λ₂ =
-    (x₁² − x₂²)/(A + B) > 9, and B unknown (the parity with the relative bias alone)."""
+    (x₁² − x₂²)/(A + B) > 9, B unknown (the parity with the relative bias alone), and no
+    declaration when the replicas agree (their parity's λ ≤ 9) however far the prediction."""
     sigma2 = 0.09
     A = 0.1
     thr = 30.0
@@ -467,6 +468,16 @@ def test_turn_on_test_matches_the_glr_of_the_deviations_from_the_prediction():
     c, nu, sd = run([3.0, 0.1], np.nan)
     assert c == 2 and nu == pytest.approx(2.9) and sd == pytest.approx(np.sqrt(2 * A))
     assert run([0.8, -0.8], np.nan)[0] == -1  # (1.6)²/0.2 = 12.8 < thr: no failure
+    # the RA bias of seed 1 at its turn-on: the pair's offset alone, 2.7 m, is below the
+    # threshold against the relative bias (λ = 36.5 < 40); the prediction names replica 1
+    v_close = 0.05 + 0.5 * sigma2
+    assert run([2.63, -0.07], np.nan, 40.0)[0] == -1
+    assert run([2.63, -0.07], v_close, 40.0)[0] == 0
+    # replicas that agree and both deviate from the prediction: the prediction is off
+    # (λ₁ = 78 and the margin 11 > 9, but the parity's λ is 0.2)
+    v_tight = 0.01 + 0.5 * sigma2
+    assert _glr_matrix([-3.2, -3.0], A, 0.01, 0)[0] > thr
+    assert run([-3.2, -3.0], v_tight)[0] == -1
     # three replicas, B unknown: the largest parity against the others' mean
     c, nu, sd = run([3.0, 0.0, 0.1], np.nan)
     assert c == 0 and nu == pytest.approx(2.95) and sd == pytest.approx(np.sqrt(1.5 * A))
@@ -476,14 +487,15 @@ def test_turn_on_test_matches_the_glr_of_the_deviations_from_the_prediction():
     assert c == 0 and nu == pytest.approx(nu_m) and sd == pytest.approx(sd_m)
 
 
-@pytest.mark.parametrize(("mode", "seed"), [("bias", 3), ("null", 1)])
+@pytest.mark.parametrize(("mode", "seed"), [("bias", 3), ("bias", 1), ("null", 1)])
 def test_a_failure_present_when_the_radar_altimeter_comes_into_coverage(mode, seed):
     """The issue's onset window as written, [60, 200] s, for a dual radar altimeter: the
     failure is there before the RA's coverage (about 252 s). The warm-up took it for the
     replicas' normal offset (bias: 0 of 20 detected; null: the filter took the average in,
     31 wrong declarations and every flight aborted). Now the filter holds the pair during
-    the 2-s warm-up, whose end tests the offset against the normal relative bias: replica 1
-    is declared then, nothing else, and the aircraft lands."""
+    the 2-s warm-up, whose end tests each replica's deviation from the prediction: replica
+    1 is declared then, nothing else, and the aircraft lands. Bias seed 1 was missed by the
+    pair's offset alone against the normal relative bias (λ = 38.8, threshold 43.5)."""
     from pipelines import detection as pdet
 
     base = compose([*SAMPLE, "navigator=matched"])

@@ -93,6 +93,9 @@ DENY_SIGMAS = 3.0  # an input's parity within this many σ of nominal denies a l
 PARITY_S = 0.5  # running-mean time of an input replica's parity, for that denial
 LIMITED_SCORE = 1.0e6  # a single output at its stop limit for a WINDOW: a certain failure
 TURN_ON_SLOT = -2.0  # a decision's slot for a failure found by the turn-on test
+# the turn-on test declares a replica only when the replicas disagree beyond this λ of
+# their normal relative bias (3σ): a common deviation from the prediction is its error
+TURN_ON_NOMINAL = 9.0
 
 # per-channel float state columns
 (
@@ -915,10 +918,13 @@ def _turn_on_test(m, n_ch, valid, healthy, ch_type, var_own, v_pre, sigma2, thr,
         \\sigma_\\nu^2 = \\frac{A}{1 - r}
 
     (B → ∞: the replica's parity against the others' mean, with their relative bias). The
-    largest λ above ``thr`` is the failure; in a dual set only when it beats the other's by
-    ``ISOLATION_Z``² (λ₁ − λ₂ = (x₁² − x₂²)/(A + B): the prediction says which).
-    Returns (channel, ν̂, σ_ν): the channel −1 for no failure, ``n_ch`` for a dual set's
-    failure the prediction cannot isolate."""
+    largest λ above ``thr`` is the failure, when the replicas themselves disagree: its
+    parity against the others' mean (B → ∞) has λ above ``TURN_ON_NOMINAL`` (replicas that
+    agree and all deviate from the prediction say that the prediction is off); in a dual
+    set only when it beats the other's by ``ISOLATION_Z``² (λ₁ − λ₂ = (x₁² − x₂²)/(A + B):
+    the prediction says which). Returns (channel, ν̂, σ_ν): the channel −1 for no failure,
+    ``n_ch`` for a dual set's failure the prediction cannot isolate (its parity alone above
+    ``thr``)."""
     n = 0
     total = 0.0
     for c in range(n_ch):
@@ -929,7 +935,7 @@ def _turn_on_test(m, n_ch, valid, healthy, ch_type, var_own, v_pre, sigma2, thr,
         return -1, 0.0, 0.0
     b = v_pre - 0.5 * sigma2 if math.isfinite(v_pre) else math.inf
     r = 1.0 / n if math.isinf(b) else max(b, 0.0) / (var_own + n * max(b, 0.0))
-    c1, l1, l2, nu1 = -1, -1.0, -1.0, 0.0
+    c1, l1, l2, nu1, par1 = -1, -1.0, -1.0, 0.0, 0.0
     for c in range(n_ch):
         if ch_type[c] == m + 1 and valid[c] and healthy[c]:
             num = dstate[c, D_DEV] - r * total
@@ -937,13 +943,17 @@ def _turn_on_test(m, n_ch, valid, healthy, ch_type, var_own, v_pre, sigma2, thr,
             if lam > l1:
                 l2 = l1
                 c1, l1, nu1 = c, lam, num / (1.0 - r)
+                par = dstate[c, D_DEV] - total / n
+                par1 = par * par / (var_own * (1.0 - 1.0 / n))
             elif lam > l2:
                 l2 = lam
     sd = math.sqrt(var_own / (1.0 - r))
-    if l1 <= thr:
+    if l1 <= thr or par1 <= TURN_ON_NOMINAL:
         return -1, 0.0, 0.0
     if n == 2 and l1 - l2 < ISOLATION_Z**2:
-        return n_ch, nu1, sd
+        if par1 > thr:
+            return n_ch, nu1, sd
+        return -1, 0.0, 0.0
     return c1, nu1, sd
 
 

@@ -547,8 +547,9 @@ def _restart_signatures(sig_age, h):
     next window boundary: what they accumulated carried the failure now removed, and the
     inputs' hypotheses are the ones that explain any output's failure."""
     ramp = dt_mod.N_RAMP_HYP + h - 6 if h >= 6 else -1
+    in_driven = dt_mod.N_INPUT_DRIVEN + h if h < 6 else -1
     for k in range(dt_mod.N_HYP):
-        if k < 6 or k in (h, ramp):
+        if k < 6 or k in (h, ramp, in_driven):
             for sl in range(sig_age.shape[1]):
                 sig_age[k, sl] = -1
 
@@ -602,7 +603,15 @@ def _apply_detection(
         healthy[c] = False
         # the signature's row: the type's step, or a single output's ramp (amplitude out[7])
         row = int(out[6]) if out[6] >= 0.0 else h
-        _remove_failure_effect(out[7], int(out[4]), row, xh, bh, sig_dx, sig_db)
+        in_row = dt_mod.N_INPUT_DRIVEN + h if st <= 6 else -1
+        if in_row >= 0 and ch_rep[c] == active_input[h] and sig_age[in_row, 0] > 0:
+            # the active input, replaced by a standby: the estimate less what the active
+            # replica put into it against the standbys, whatever the failure's shape (a
+            # step's signature times ν̂ does not fit a ramp or a scale factor)
+            if out[4] >= 0.0:
+                _remove_failure_effect(1.0, 0, in_row, xh, bh, sig_dx, sig_db)
+        else:
+            _remove_failure_effect(out[7], int(out[4]), row, xh, bh, sig_dx, sig_db)
         if out[5] != 0.0:
             # a dual output replica: its half of the average, through the filter so far
             row = dt_mod.N_STEP_HYP + h - 6
@@ -811,6 +820,29 @@ def _detect(
             sig_db[h, 0, :] = 0.0
             sig_acc[h, 1, :] = 0.0
             icount[h] = 0
+    # an input with a standby: the active replica's reading less the standbys' mean,
+    # through the filter (the estimate's correction when the standby takes over)
+    for h in range(6):
+        row = dt_mod.N_INPUT_DRIVEN + h
+        active = -1
+        n_sb = 0
+        sb = 0.0
+        for c in range(ch_type.shape[0]):
+            if ch_type[c] == h + 1 and valid[c] and healthy[c]:
+                if ch_rep[c] == active_input[h]:
+                    active = c
+                else:
+                    n_sb += 1
+                    sb += meas[c]
+        sig_use[row] = inputs_on and active >= 0 and n_sb > 0
+        if not sig_use[row]:
+            sig_age[row, 0] = -1
+            continue
+        drive[3, h] = meas[active] - sb / n_sb
+        if sig_age[row, 0] < 0:
+            sig_age[row, 0] = 0
+            sig_dx[row, 0, :] = 0.0
+            sig_db[row, 0, :] = 0.0
     n_cycle = sig_dx.shape[1] - 1  # the last slot is every output hypothesis' fresh onset
     if sig_tick[0] % window_ticks == 0:
         dt_mod.signature_restart(
@@ -1112,7 +1144,8 @@ def _fly_kernel(
     sig_tick = np.zeros(1, dtype=np.int64)
     sig_use = np.zeros(n_hyp, dtype=np.bool_)
     # dual outputs: e₁/2, the first replica's channel, 1 while detected and not isolated
-    drive = np.zeros((3, 8))
+    # row 3: an input's active replica less its standbys' mean
+    drive = np.zeros((4, 8))
     gain_x = np.zeros((8, NF_NAV))
     gain_b = np.zeros((8, nb))
     input_comp = np.zeros(6)
@@ -1630,8 +1663,8 @@ def _fly_kernel(
                     0, t, dt, meas, det_valid, nav_valid, healthy, ch_type, ch_rep, active_input,
                     input_comp, nav_prm, det_prm, det_sig, z_nav, z_valid, n_used, u_now, u_prev,
                     yhat, bh, nav_bias_of_meas, residual_var, r_pre, v_pre, y_pre, r_var, xh, Pt,
-                    Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead, pring,
-                    iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
+                    Pb, Vn, nav_bias_type, nav_bias_var, sigma2, dstate, wring, wcount, whead,
+                    pring, iring, icount, ihead, sig_dx, sig_db, sig_acc, sig_age, u_avg, u_ema,
                     gate_count, window_ticks, det_out, n_ev, obs, ev_t, ev_code, ev_ints, ev_f,
                     hyp_stat, nav_ws, nav_wsV, drive,
                 )  # fmt: skip

@@ -518,3 +518,57 @@ def test_dual_radar_altimeter_ramp_is_isolated_before_touchdown():
     assert o.delay_s is not None and o.delay_s < 4.9, o
     assert o.wrong == 0, o
     assert o.status == "landed", o
+
+
+def test_driven_input_step_integrates_the_parity_through_the_filter():
+    """An input's parity-driven signature: a double integrator (Φ = [[1, dt], [0, 1]], the
+    input on the rate) driven by e = 2 gives Δv_k = k e dt and Δx_k = e dt² k(k − 1)/2
+    with no measurement (closed form); with a measurement of x (gain ½ on x, ¼ on its
+    output bias), g = −Δx − Δb̂ at each update, against the same recursion written out."""
+    dt, e = 0.1, 2.0
+    Phi = np.array([[1.0, dt], [0.0, 1.0]])
+    Bd = np.zeros((2, 1))
+    G = np.array([[0.0], [1.0]])
+    H = np.zeros((8, 2))
+    gain_x = np.zeros((8, 2))
+    gain_b = np.zeros((8, 1))
+    bias_of_meas = -np.ones(8, dtype=np.int64)
+    residual = np.full(8, np.nan)
+    residual_var = np.full(8, np.nan)
+    dx, db, tmp = np.zeros(2), np.zeros(1), np.zeros(2)
+    for _ in range(5):
+        detect._driven_input_step(Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual,
+                                  residual_var, dt, 0, e, dx, db, tmp)  # fmt: skip
+    assert dx[1] == pytest.approx(5 * e * dt)
+    assert dx[0] == pytest.approx(e * dt * dt * 5 * 4 / 2)
+    # one measurement of x (output 0) with gain ½ on x, and an output bias with gain ¼
+    H[0, 0] = 1.0
+    gain_x[0, 0] = 0.5
+    gain_b[0, 0] = 0.25
+    bias_of_meas[0] = 0
+    residual[0], residual_var[0] = 0.0, 1.0
+    dx[:], db[:] = 0.0, 0.0
+    x, v, b = 0.0, 0.0, 0.0
+    for _ in range(5):
+        detect._driven_input_step(Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual,
+                                  residual_var, dt, 0, e, dx, db, tmp)  # fmt: skip
+        x, v = x + dt * v, v + e * dt
+        g = -x - b
+        x, b = x + 0.5 * g, b + 0.25 * g
+        assert dx[0] == pytest.approx(x) and dx[1] == pytest.approx(v) and db[0] == pytest.approx(b)
+
+
+@pytest.mark.parametrize(("sensor", "mode", "seed"),
+                         [("accel_y", "ramp", 1), ("accel_y", "ramp", 3),
+                          ("accel_z", "scale_factor", 3)])  # fmt: skip
+def test_an_input_replaced_by_its_standby_leaves_the_estimate(sensor, mode, seed):
+    """Dual accelerometer ramp and scale-factor failures, declared by the signature test
+    some 10-25 s after their onset. The estimate was corrected by ν̂ times a step's
+    signature, a poor fit: the standby was declared next and these flights aborted
+    (2-3 wrong declarations each). The correction is now the filter's response to the
+    active replica's reading less the standby's: the failed replica is declared, nothing
+    else, and the aircraft lands."""
+    o = _study(sensor, mode, 2, seed)
+    assert o.delay_s is not None, o
+    assert o.wrong == 0, o
+    assert o.status == "landed", o

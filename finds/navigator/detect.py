@@ -74,7 +74,10 @@ WATCH_LAMBDA = 9.0  # a dual output's parity-driven signature runs while its λ 
 N_STEP_HYP = 14  # signature rows 0..13: a unit step of input h / output h − 6
 # rows N_STEP_HYP + i: output i's average driven by a dual set's measured parity, e₁/2
 N_RAMP_HYP = N_STEP_HYP + 8  # rows N_RAMP_HYP + i: a unit-slope ramp of single output i
-N_HYP = N_RAMP_HYP + 8
+# rows N_INPUT_DRIVEN + h: input h's active replica less its standbys' mean, through the
+# filter (the correction when the active replica is replaced)
+N_INPUT_DRIVEN = N_RAMP_HYP + 8
+N_HYP = N_INPUT_DRIVEN + 6
 # the single outputs with a ramp hypothesis: MLS azimuth, elevation, range and the radar
 # altimeter, which the filter's position, velocity and wind states follow. The airspeed's
 # and attitudes' ramps are found by the step; with Fig. 7's filter, whose attitude and
@@ -198,7 +201,7 @@ def signature_restart(slot: int, use, sig_dx, sig_db, sig_acc, sig_age) -> None:
     """Start the signature of onset slot ``slot`` afresh (a window boundary) for every
     hypothesis in use, steps and ramps; the others stay inactive."""
     for h in range(N_HYP):
-        if N_STEP_HYP <= h < N_RAMP_HYP:
+        if N_STEP_HYP <= h < N_RAMP_HYP or h >= N_INPUT_DRIVEN:
             continue  # the parity-driven rows have their own start
         if not use[h]:
             for sl in range(sig_age.shape[1]):
@@ -235,10 +238,22 @@ def signature_step(
     nb = Bd.shape[1]
     for h in range(sig_dx.shape[0]):
         driven = N_STEP_HYP <= h < N_RAMP_HYP
-        ramp = h >= N_RAMP_HYP
+        ramp = N_RAMP_HYP <= h < N_INPUT_DRIVEN
+        in_driven = h >= N_INPUT_DRIVEN
         own = h - N_STEP_HYP if driven else (h - N_RAMP_HYP if ramp else h - 6)
+        if in_driven:
+            own = h - N_INPUT_DRIVEN
         for sl in range(sig_dx.shape[1]):
-            if sig_age[h, sl] < 0 or (driven and sl > 0):
+            if sig_age[h, sl] < 0 or ((driven or in_driven) and sl > 0):
+                continue
+            if in_driven:
+                # the filter's response to the input's measured parity: no test, only
+                # the effect to remove when the standby takes over
+                _driven_input_step(
+                    Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual, residual_var, dt,
+                    own, drive[3, own], sig_dx[h, 0], sig_db[h, 0], tmp,
+                )  # fmt: skip
+                sig_age[h, 0] += 1
                 continue
             if driven:
                 sig_acc[h, 0, 0] = 0.0
@@ -284,6 +299,40 @@ def signature_step(
                 iring[r, ihead[r], 1] = sig_acc[h, 0, 1]
                 if icount[r] < L:
                     icount[r] += 1
+
+
+@njit(cache=True)
+def _driven_input_step(
+    Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual, residual_var, dt, h, e, dx, db, tmp
+) -> None:  # fmt: skip
+    """One tick of an input's parity-driven signature: Δx̂ ← Φ Δx̂ + B_d Δb̂ + G_h e dt with
+    e the active replica's reading less its standbys' mean, then every scalar update's
+    g = −H_i Δx̂ − Δb̂_own, Δx̂ += K_x g, Δb̂ += K_b g. Δx̂ is then the estimate's part
+    that the active replica, against the standbys, put into it."""
+    nf = Phi.shape[0]
+    nb = Bd.shape[1]
+    for i in range(nf):
+        acc = G[i, h] * e * dt
+        for k in range(nf):
+            acc += Phi[i, k] * dx[k]
+        for j in range(nb):
+            acc += Bd[i, j] * db[j]
+        tmp[i] = acc
+    for i in range(nf):
+        dx[i] = tmp[i]
+    for i in range(8):
+        if not math.isfinite(residual[i]) or residual_var[i] <= 0.0:
+            continue
+        g = 0.0
+        for k in range(nf):
+            g -= H[i, k] * dx[k]
+        jb = bias_of_meas[i]
+        if jb >= 0:
+            g -= db[jb]
+        for k in range(nf):
+            dx[k] += gain_x[i, k] * g
+        for j in range(nb):
+            db[j] += gain_b[i, j] * g
 
 
 @njit(cache=True)

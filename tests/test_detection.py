@@ -520,8 +520,9 @@ def test_dual_radar_altimeter_ramp_is_isolated_before_touchdown():
     assert o.status == "landed", o
 
 
-def test_driven_input_step_integrates_the_parity_through_the_filter():
-    """An input's parity-driven signature: a double integrator (Φ = [[1, dt], [0, 1]], the
+def test_signature_tick_integrates_an_input_drive_through_the_filter():
+    """An input's parity-driven signature (one tick of any signature, driven through an
+    input and with no output's own term): a double integrator (Φ = [[1, dt], [0, 1]], the
     input on the rate) driven by e = 2 gives Δv_k = k e dt and Δx_k = e dt² k(k − 1)/2
     with no measurement (closed form); with a measurement of x (gain ½ on x, ¼ on its
     output bias), g = −Δx − Δb̂ at each update, against the same recursion written out."""
@@ -535,10 +536,10 @@ def test_driven_input_step_integrates_the_parity_through_the_filter():
     bias_of_meas = -np.ones(8, dtype=np.int64)
     residual = np.full(8, np.nan)
     residual_var = np.full(8, np.nan)
-    dx, db, tmp = np.zeros(2), np.zeros(1), np.zeros(2)
+    dx, db, tmp, acc = np.zeros(2), np.zeros(1), np.zeros(2), np.zeros(2)
     for _ in range(5):
-        detect._driven_input_step(Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual,
-                                  residual_var, dt, 0, e, dx, db, tmp)  # fmt: skip
+        detect._signature_tick(Phi, Bd, G, 0, e * dt, H, gain_x, gain_b, bias_of_meas,
+                               residual, residual_var, -1, 0.0, dx, db, tmp, acc)  # fmt: skip
     assert dx[1] == pytest.approx(5 * e * dt)
     assert dx[0] == pytest.approx(e * dt * dt * 5 * 4 / 2)
     # one measurement of x (output 0) with gain ½ on x, and an output bias with gain ¼
@@ -550,8 +551,8 @@ def test_driven_input_step_integrates_the_parity_through_the_filter():
     dx[:], db[:] = 0.0, 0.0
     x, v, b = 0.0, 0.0, 0.0
     for _ in range(5):
-        detect._driven_input_step(Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual,
-                                  residual_var, dt, 0, e, dx, db, tmp)  # fmt: skip
+        detect._signature_tick(Phi, Bd, G, 0, e * dt, H, gain_x, gain_b, bias_of_meas,
+                               residual, residual_var, -1, 0.0, dx, db, tmp, acc)  # fmt: skip
         x, v = x + dt * v, v + e * dt
         g = -x - b
         x, b = x + 0.5 * g, b + 0.25 * g

@@ -234,8 +234,6 @@ def signature_step(
     Δx̂ += K_x g, Δb̂ += K_b g. The accumulators are Σ g r/s and Σ g²/s; the parity-driven
     rows push each tick's into ``iring`` row 14 + i instead.
     """
-    nf = Phi.shape[0]
-    nb = Bd.shape[1]
     for h in range(sig_dx.shape[0]):
         driven = N_STEP_HYP <= h < N_RAMP_HYP
         ramp = N_RAMP_HYP <= h < N_INPUT_DRIVEN
@@ -247,11 +245,13 @@ def signature_step(
             if sig_age[h, sl] < 0 or ((driven or in_driven) and sl > 0):
                 continue
             if in_driven:
-                # the filter's response to the input's measured parity: no test, only
-                # the effect to remove when the standby takes over
-                _driven_input_step(
-                    Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual, residual_var, dt,
-                    own, drive[3, own], sig_dx[h, 0], sig_db[h, 0], tmp,
+                # the filter's response to the input's measured parity: no test (its
+                # accumulators are scratch), only the effect to remove when the standby
+                # takes over
+                _signature_tick(
+                    Phi, Bd, G, own, drive[3, own] * dt, H, gain_x, gain_b, bias_of_meas,
+                    residual, residual_var, -1, 0.0, sig_dx[h, 0], sig_db[h, 0], tmp,
+                    sig_acc[h, 0],
                 )  # fmt: skip
                 sig_age[h, 0] += 1
                 continue
@@ -261,32 +261,11 @@ def signature_step(
             d_own = drive[0, own] if driven else 1.0
             if ramp:
                 d_own = (sig_age[h, sl] + 1) * dt
-            dx = sig_dx[h, sl]
-            db = sig_db[h, sl]
-            for i in range(nf):
-                acc = G[i, h] * dt if h < 6 else 0.0
-                for k in range(nf):
-                    acc += Phi[i, k] * dx[k]
-                for j in range(nb):
-                    acc += Bd[i, j] * db[j]
-                tmp[i] = acc
-            for i in range(nf):
-                dx[i] = tmp[i]
-            for i in range(8):
-                if not math.isfinite(residual[i]) or residual_var[i] <= 0.0:
-                    continue
-                g = d_own if (h >= 6 and i == own) else 0.0
-                for k in range(nf):
-                    g -= H[i, k] * dx[k]
-                jb = bias_of_meas[i]
-                if jb >= 0:
-                    g -= db[jb]
-                for k in range(nf):
-                    dx[k] += gain_x[i, k] * g
-                for j in range(nb):
-                    db[j] += gain_b[i, j] * g
-                sig_acc[h, sl, 0] += g * residual[i] / residual_var[i]
-                sig_acc[h, sl, 1] += g * g / residual_var[i]
+            _signature_tick(
+                Phi, Bd, G, h if h < 6 else -1, dt, H, gain_x, gain_b, bias_of_meas, residual,
+                residual_var, own if h >= 6 else -1, d_own, sig_dx[h, sl], sig_db[h, sl], tmp,
+                sig_acc[h, sl],
+            )  # fmt: skip
             sig_age[h, sl] += 1
             if driven:
                 # slot 1 of the accumulators: the sums since the signature started
@@ -302,28 +281,29 @@ def signature_step(
 
 
 @njit(cache=True)
-def _driven_input_step(
-    Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual, residual_var, dt, h, e, dx, db, tmp
+def _signature_tick(
+    Phi, Bd, G, h_in, u, H, gain_x, gain_b, bias_of_meas, residual, residual_var, own, d_own,
+    dx, db, tmp, acc,
 ) -> None:  # fmt: skip
-    """One tick of an input's parity-driven signature: Δx̂ ← Φ Δx̂ + B_d Δb̂ + G_h e dt with
-    e the active replica's reading less its standbys' mean, then every scalar update's
-    g = −H_i Δx̂ − Δb̂_own, Δx̂ += K_x g, Δb̂ += K_b g. Δx̂ is then the estimate's part
-    that the active replica, against the standbys, put into it."""
+    """One tick of a failure signature through the filter: Δx̂ ← Φ Δx̂ + B_d Δb̂ + G_h u
+    (input h_in driven by u; none when h_in < 0), then for each scalar update i
+    g = D_i − H_i Δx̂ − Δb̂_own with D_i = ``d_own`` for output ``own`` (0 otherwise),
+    Δx̂ += K_x g, Δb̂ += K_b g, and ``acc`` += (g r/s, g²/s)."""
     nf = Phi.shape[0]
     nb = Bd.shape[1]
     for i in range(nf):
-        acc = G[i, h] * e * dt
+        acc_i = G[i, h_in] * u if h_in >= 0 else 0.0
         for k in range(nf):
-            acc += Phi[i, k] * dx[k]
+            acc_i += Phi[i, k] * dx[k]
         for j in range(nb):
-            acc += Bd[i, j] * db[j]
-        tmp[i] = acc
+            acc_i += Bd[i, j] * db[j]
+        tmp[i] = acc_i
     for i in range(nf):
         dx[i] = tmp[i]
     for i in range(8):
         if not math.isfinite(residual[i]) or residual_var[i] <= 0.0:
             continue
-        g = 0.0
+        g = d_own if i == own else 0.0
         for k in range(nf):
             g -= H[i, k] * dx[k]
         jb = bias_of_meas[i]
@@ -333,6 +313,8 @@ def _driven_input_step(
             dx[k] += gain_x[i, k] * g
         for j in range(nb):
             db[j] += gain_b[i, j] * g
+        acc[0] += g * residual[i] / residual_var[i]
+        acc[1] += g * g / residual_var[i]
 
 
 @njit(cache=True)

@@ -824,6 +824,10 @@ def _detect(
     # through the filter (the estimate's correction when the standby takes over)
     for h in range(6):
         row = dt_mod.N_INPUT_DRIVEN + h
+        if not inputs_on:
+            sig_use[row] = False
+            sig_age[row, 0] = -1
+            continue
         active = -1
         n_sb = 0
         sb = 0.0
@@ -834,7 +838,7 @@ def _detect(
                 else:
                     n_sb += 1
                     sb += meas[c]
-        sig_use[row] = inputs_on and active >= 0 and n_sb > 0
+        sig_use[row] = active >= 0 and n_sb > 0
         if not sig_use[row]:
             sig_age[row, 0] = -1
             continue

@@ -92,16 +92,27 @@ def one(
     t_on = next(
         (float(t) for t, c in zip(r.event_t_s, r.event_code, strict=True) if c == 14), onset
     )
-    delay, wrong = None, 0
-    for t, c, ints in zip(r.event_t_s, r.event_code, r.event_ints, strict=True):
+    delay, wrong = score(r.event_t_s, r.event_code, r.event_ints, sensor, t_on)
+    return Outcome(sensor, mode, replicas, seed, t_on, r.status, delay, wrong)
+
+
+def score(event_t, event_code, event_ints, sensor: str, t_on: float) -> tuple[float | None, int]:
+    """(delay, wrong declarations) of one run whose replica 1 of ``sensor`` failed at
+    ``t_on``. Detected and isolated: the first declaration at or after the onset names the
+    failed sensor and replica 1 (or 0, every replica); a healthy replica isolated first,
+    then the failed one declared as the only one left, is not an isolation. Wrong: every
+    declaration of anything else, and any before the onset."""
+    delay, wrong, first = None, 0, True
+    for t, c, ints in zip(event_t, event_code, event_ints, strict=True):
         if c not in (Event.SINGULAR_DETECTION, Event.MULTIPLE_DETECTION):
             continue
         right = int(ints[1]) == BY_NAME[sensor].index and int(ints[2]) in (0, 1)
-        if right and t >= t_on and delay is None:
+        if t >= t_on and first and right:
             delay = float(t) - t_on
-        elif not right or t < t_on:
+        if not right or t < t_on:
             wrong += 1
-    return Outcome(sensor, mode, replicas, seed, t_on, r.status, delay, wrong)
+        first = first and t < t_on
+    return delay, wrong
 
 
 def markdown(outcomes: list[Outcome]) -> str:

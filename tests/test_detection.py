@@ -573,3 +573,26 @@ def test_an_input_replaced_by_its_standby_leaves_the_estimate(sensor, mode, seed
     assert o.delay_s is not None, o
     assert o.wrong == 0, o
     assert o.status == "landed", o
+
+
+def test_the_study_counts_an_isolation_only_when_the_first_declaration_is_right():
+    """pipelines.detection.score on hand-made event lists (rate gyro p, Table 1 type 4):
+    the failed replica 1 declared first is an isolation; the healthy replica 2 isolated
+    first and replica 1 declared after, as the only one left, is not (it used to count);
+    a declaration before the onset is wrong and does not stop the count."""
+    from pipelines.detection import score
+
+    det = int(Event.SINGULAR_DETECTION)
+    other = int(Event.SENSOR_HEALED)
+
+    def run(events):
+        t = np.array([e[0] for e in events])
+        code = np.array([e[1] for e in events])
+        ints = np.array([[0, e[2], e[3]] for e in events])
+        return score(t, code, ints, "rate_gyro_p", 100.0)
+
+    assert run([(99.0, other, 4, 1), (100.5, det, 4, 1)]) == (0.5, 0)
+    assert run([(100.3, det, 4, 2), (101.2, det, 4, 1)]) == (None, 1)
+    assert run([(90.0, det, 8, 1), (100.5, det, 4, 1)]) == (0.5, 1)
+    assert run([(100.2, det, 5, 1), (100.5, det, 4, 1)]) == (None, 1)
+    assert run([]) == (None, 0)

@@ -90,6 +90,10 @@ HEAL_VARIANCE_RATIO = 4.0  # a healed replica's parity variance is below this ×
 # a healthy replica while the true value is near zero or near the stop)
 FROZEN_RATIO = 0.1
 MOVE_S = 0.25  # running-mean time of an input replica's movement (frozen: a null, hardover)
+FROZEN_TICKS = 2  # or an input replica whose reading repeats exactly this many ticks in a row
+# a dual input replica moving this many times more than the other (and than its normal
+# noise) is the failed one: its noise increased (a jump moves it too, for MOVE_S)
+NOISY_RATIO = 4.0
 GROSS_OFFSET_S = 2.0  # running-mean time of the input parity offsets (gross failures)
 GROSS_NOMINAL = 9.0  # an input parity with λ₁ below this (3σ) is nominal
 DENY_SIGMAS = 3.0  # an input's parity within this many σ of nominal denies a large level
@@ -118,8 +122,11 @@ TURN_ON_NOMINAL = 9.0
     D_SINCE,  # an output replica: ticks since its type's last reconfiguration
     D_PAR,  # an input replica: running mean of its parity over PARITY_S
     D_DEV,  # an output replica in its warm-up: its mean deviation from the filter's prediction
-) = range(16)
-N_DSTATE = 16
+    D_SAME,  # an input replica: ticks in a row its reading has not changed at all
+    D_SLOPE,  # an input replica: its nominal samples' change per tick, over MOVE_S
+    D_PREV_AGE,  # an input replica: ticks since D_PREV
+) = range(19)
+N_DSTATE = 19
 
 # per-channel integer layout of the rings: w (whitened parity), p (raw parity − offset)
 # type-level rings of the averaged innovation: r/s and 1/s
@@ -344,10 +351,14 @@ def _gross_input(
     relative bias, misalignment times the body rates, scale factors) is tracked by a
     running mean of ``GROSS_OFFSET_S``; the test is λ₁ = (p − o)²/var p against the Bayes
     threshold. Isolation: with three or more replicas the largest λ₁; with two (p₁ = −p₂)
-    the replica whose sample jumped most since the last tick its parity was nominal
-    (λ₁ ≤ ``GROSS_NOMINAL``), unless exactly one of them is frozen (its movement below
-    ``FROZEN_RATIO`` × 2σ² of its white noise ``noise2``: a null or a hardover, which
-    jumps only once and may cross the threshold only later, when the true value moves).
+    the replica whose sample jumped most from the extrapolation of its samples with a
+    nominal parity, λ₁ ≤ ``GROSS_NOMINAL`` (the last one and their running mean change
+    per tick), unless exactly one of them is frozen (its movement below
+    ``FROZEN_RATIO`` × 2σ² of its white noise ``noise2``, or its reading repeated exactly
+    for ``FROZEN_TICKS``: a null or a hardover, which jumps only once and may cross the
+    threshold only later, when the true value moves), or exactly one moves more than
+    ``NOISY_RATIO`` times the other and its own normal noise (an increased noise, whose
+    spike may jump less than the true value moved in a manoeuvre).
     Returns (score λ₁ − thr, channel, ν̂, σ) with score ≤ 0 when there is no decision;
     ``stat`` receives each tested replica's (λ₁, ν̂, σ)."""
     best_s, best_c, best_nu, best_sd, best_jump = 0.0, -1, 0.0, 0.0, -1.0
@@ -355,34 +366,46 @@ def _gross_input(
     k = GROSS_OFFSET_S / dt
     n_frozen = 0
     frozen = -1
+    c_pair = np.full(2, -1)
+    n_pair = 0
     for c in range(meas.shape[0]):
         if ch_type[c] != t_m or not valid[c] or not healthy[c]:
             continue
+        if n_pair < 2:
+            c_pair[n_pair] = c
+            n_pair += 1
         p = meas[c] - (total - meas[c]) / (n - 1)
         st = dstate[c]
         d = meas[c] - st[D_RAW_PREV]
         st[D_RAW_PREV] = meas[c]
         st[D_MOVE] += (d * d - st[D_MOVE]) * min(1.0, dt / MOVE_S)
-        if st[D_OFFSET_N] >= WARM_UP_S / dt and st[D_MOVE] < FROZEN_RATIO * 2.0 * noise2:
+        # a null or a hardover reads the same value exactly, tick after tick: frozen at
+        # once, before the running mean of its movement forgets the jump
+        st[D_SAME] = st[D_SAME] + 1.0 if d == 0.0 else 0.0
+        still = st[D_MOVE] < FROZEN_RATIO * 2.0 * noise2 or st[D_SAME] >= FROZEN_TICKS
+        if st[D_OFFSET_N] >= WARM_UP_S / dt and still:
             n_frozen += 1
             frozen = c
         st[D_SLOW] += (p - st[D_SLOW]) / (st[D_SLOW_N] + 1.0)
         st[D_SLOW_N] += 1.0
         st[D_PAR] += (p - st[D_PAR]) * min(1.0, dt / PARITY_S) if st[D_SLOW_N] > 1.0 else p
-        # the jump since the replica's last sample with a nominal parity: a failure that
-        # crosses the threshold only some ticks after its onset is still a jump
-        jump = abs(meas[c] - st[D_PREV]) if st[D_HAS_PREV] > 0.5 else 0.0
+        # the jump since the replica's last samples with a nominal parity, from their
+        # extrapolation (the true rate or specific force moves in a manoeuvre, smoothly):
+        # a failure that crosses the threshold only some ticks after its onset is still a
+        # jump
+        st[D_PREV_AGE] += 1.0
+        jump = 0.0
+        if st[D_HAS_PREV] > 0.5:
+            jump = abs(meas[c] - st[D_PREV] - st[D_SLOPE] * st[D_PREV_AGE])
         if st[D_OFFSET_N] < WARM_UP_S / dt:
-            st[D_PREV] = meas[c]
-            st[D_HAS_PREV] = 1.0
+            _nominal_sample(st, meas[c], dt)
             st[D_OFFSET] += (p - st[D_OFFSET]) / (st[D_OFFSET_N] + 1.0)
             st[D_OFFSET_N] += 1.0
             continue
         e = p - st[D_OFFSET]
         lam = e * e / var_p
         if lam <= GROSS_NOMINAL:
-            st[D_PREV] = meas[c]
-            st[D_HAS_PREV] = 1.0
+            _nominal_sample(st, meas[c], dt)
         _record(stat, c, lam, e, math.sqrt(var_p))
         if lam <= thr:
             st[D_OFFSET] += e / (k + 1.0)
@@ -395,10 +418,29 @@ def _gross_input(
             best_s, best_c, best_nu, best_sd = lam - thr, c, e, math.sqrt(var_p)
     if n == 2 and best_c >= 0 and n_frozen == 1:
         best_c = frozen
+    elif n == 2 and best_c >= 0 and n_pair == 2:
+        m1, m2 = dstate[c_pair[0], D_MOVE], dstate[c_pair[1], D_MOVE]
+        floor = NOISY_RATIO * 2.0 * noise2
+        if m1 > NOISY_RATIO * m2 and m1 > floor:
+            best_c = c_pair[0]
+        elif m2 > NOISY_RATIO * m1 and m2 > floor:
+            best_c = c_pair[1]
     if n == 2 and best_c >= 0:
         # the level of the jumped replica: its parity's sign as seen from it
         best_nu = meas[best_c] - (total - meas[best_c]) - dstate[best_c, D_OFFSET]
     return best_s, best_c, best_nu, best_sd
+
+
+@njit(cache=True)
+def _nominal_sample(st, z: float, dt: float) -> None:
+    """An input replica's sample with a nominal parity: the last one and the running mean
+    of their change per tick (over ``MOVE_S``, on consecutive ticks) extrapolate its next
+    samples for the dual isolation's jump."""
+    if st[D_HAS_PREV] > 0.5 and st[D_PREV_AGE] == 1.0:
+        st[D_SLOPE] += (z - st[D_PREV] - st[D_SLOPE]) * min(1.0, dt / MOVE_S)
+    st[D_PREV] = z
+    st[D_HAS_PREV] = 1.0
+    st[D_PREV_AGE] = 0.0
 
 
 @njit(cache=True)

@@ -596,3 +596,31 @@ def test_the_study_counts_an_isolation_only_when_the_first_declaration_is_right(
     assert run([(90.0, det, 8, 1), (100.5, det, 4, 1)]) == (0.5, 1)
     assert run([(100.2, det, 5, 1), (100.5, det, 4, 1)]) == (None, 1)
     assert run([]) == (None, 0)
+
+
+@pytest.mark.parametrize(
+    ("mode", "seed"), [("null", 7), ("increased_noise", 2), ("increased_noise", 13)]
+)
+def test_dual_gyro_gross_failure_isolates_the_failed_replica_first(mode, seed):
+    """Dual roll-rate gyro, replica 1 nulled or ten times noisier, seeds whose healthy
+    replica 2 was isolated first (and the failed one then declared as the last left; the
+    flights aborted). A null reads 0 exactly from tick to tick: it is frozen at once,
+    before the running mean of its movement forgets its jump. A noise spike is judged from
+    each replica's extrapolated rate, not its last sample: in a roll manoeuvre the true
+    rate moves by as much as the spike in one tick."""
+    o = _study("rate_gyro_p", mode, 2, seed)
+    assert o.delay_s is not None and o.delay_s < 2.0, o
+    assert o.wrong == 0, o
+    assert o.status == "landed", o
+
+
+@pytest.mark.parametrize("seed", [6, 12])
+def test_a_suspect_attitude_parity_holds_a_rate_gyro_whose_replicas_agree(seed):
+    """A dual θ-attitude ramp (0.1 deg/s) reaches the θ innovations as a q-gyro bias of
+    −0.1 deg/s would. Before the ramp crossed the parity's threshold, the q gyro's
+    signature test declared replica 1 at −0.08 deg/s in these seeds, 0.1–0.5 s before the
+    θ replica (the two q gyros agreed). While a dual output's parity is suspect, an input
+    with standbys is not declared: θ replica 1 is the first declaration."""
+    o = _study("attitude_theta", "ramp", 2, seed)
+    assert o.delay_s is not None and o.delay_s < 10.0, o
+    assert o.status == "landed", o

@@ -620,10 +620,17 @@ def detect_tick(
     # phase 2 takes no decision while a dual output failure waits for its isolation: the
     # innovations the signature tests read carry it
     held = False
+    # and no input with standbys is declared while a dual output is only suspect (its
+    # parity-driven signature runs, λ > WATCH_LAMBDA): a slow output failure below the
+    # threshold moves the filter as an input's would (an attitude ramp as a rate-gyro
+    # bias), while the input's own replicas agree
+    suspect = False
     if phase == 2:
         for i in range(8):
             if drive[2, i] > 0.0:
                 held = True
+            if sig_age[N_STEP_HYP + i, 0] >= 0:
+                suspect = True
     if gross:
         # the inputs' means over the healthy replicas and their running means
         for m in range(6):
@@ -718,7 +725,8 @@ def detect_tick(
                 is_active = t_m > 6 or ch_rep[c] == active_input[m]
                 if ch_type[c] == t_m and valid[c] and healthy[c] and is_active and sl >= 0:
                     _record(stat, c, lam, level, level_sd)
-            if lam - thr > best_score and not healing and not held:
+            waits = held or (suspect and t_m <= 6 and n >= 2)
+            if lam - thr > best_score and not healing and not waits:
                 for c in range(n_ch):
                     is_active = t_m > 6 or ch_rep[c] == active_input[m]
                     if ch_type[c] == t_m and valid[c] and healthy[c] and is_active:

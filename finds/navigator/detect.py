@@ -287,7 +287,7 @@ def signature_step(
                     icount[r] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _signature_tick(
     Phi, Bd, G, h_in, u, H, gain_x, gain_b, bias_of_meas, residual, residual_var, own, d_own,
     dx, db, tmp, acc,

@@ -819,7 +819,6 @@ def _detect(
             sig_dx[h, 0, :] = 0.0
             sig_db[h, 0, :] = 0.0
             sig_acc[h, 1, :] = 0.0
-            icount[h] = 0
     # an input with a standby: the active replica's reading less the standbys' mean,
     # through the filter (the estimate's correction when the standby takes over)
     for h in range(6):
@@ -864,8 +863,7 @@ def _detect(
     if not first:
         dt_mod.signature_step(
             ws[1], wsV[0], ws[4][:, :6], ws[6][:8], gain_x, gain_b, bias_of_meas, residual,
-            residual_var, n_used, dt, sig_dx, sig_db, sig_acc, sig_age, ws[8][1], drive, iring,
-            icount, ihead,
+            residual_var, n_used, dt, sig_dx, sig_db, sig_acc, sig_age, ws[8][1], drive,
         )  # fmt: skip
     _detector_sigma2(det_sig, yhat, sigma2)
     n_act = dt_mod.detect_tick(

@@ -226,7 +226,7 @@ def signature_restart(slot: int, use, sig_dx, sig_db, sig_acc, sig_age) -> None:
 @njit(cache=True)
 def signature_step(
     Phi, Bd, G, H, gain_x, gain_b, bias_of_meas, residual, residual_var, n_used, dt,
-    sig_dx, sig_db, sig_acc, sig_age, tmp, drive, iring, icount, ihead,
+    sig_dx, sig_db, sig_acc, sig_age, tmp, drive,
 ) -> None:  # fmt: skip
     """Propagate every active failure signature through this tick's filter step.
 
@@ -239,7 +239,7 @@ def signature_step(
     the estimate's response: Δx̂ ← Φ Δx̂ + B_d Δb̂ (+ G_h dt for an input), then for each
     scalar update i the innovation's signature g = D − H_i Δx̂ − Δb̂_own and
     Δx̂ += K_x g, Δb̂ += K_b g. The accumulators are Σ g r/s and Σ g²/s; the parity-driven
-    rows push each tick's into ``iring`` row 14 + i instead.
+    rows hold this tick's in slot 0 and their sums since the start in slot 1.
     """
     for h in range(sig_dx.shape[0]):
         driven = N_STEP_HYP <= h < N_RAMP_HYP
@@ -278,13 +278,6 @@ def signature_step(
                 # slot 1 of the accumulators: the sums since the signature started
                 sig_acc[h, 1, 0] += sig_acc[h, 0, 0]
                 sig_acc[h, 1, 1] += sig_acc[h, 0, 1]
-                r = N_STEP_HYP + own
-                L = iring.shape[1]
-                ihead[r] = (ihead[r] + 1) % L
-                iring[r, ihead[r], 0] = sig_acc[h, 0, 0]
-                iring[r, ihead[r], 1] = sig_acc[h, 0, 1]
-                if icount[r] < L:
-                    icount[r] += 1
 
 
 @njit(cache=True, inline="always")
